@@ -76,7 +76,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                do_turb, C_turb, Dturb, do_shock,
                do_mhd, B, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
                courant, eta_diff,
-               acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean,
+               acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, dEtens,
                scratch_f, scratch_i):
     nleaf = pstart.shape[0] - 1
     fcour = 1.25 * courant   # GASOLINE dtFacCourant = 1.25 eta_C (physics.md 9.2)
@@ -107,19 +107,26 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
             du = 0.0
             vsmax = 2.0 * vfa       # largest Courant signal speed over the pairs (physics.md 9.2)
             kmax = 0.0
+            # Every MHD variable is defined on every path, MHD on or off: a variable assigned
+            # only under `if do_mhd:` and read after the pair loop was miscompiled by Numba
+            # (0.68, prange body): c_h read back as 0 switched off the psi damping.
+            Bax = Bay = Baz = 0.0
+            bhat = psia = psicha = cha = 0.0
+            i0x = i0y = i0z = 0.0      # ideal (pressure + Lorentz) acceleration: a0
+            tdiv = 0.0                  # (div B)^sym / rho for the tensile correction
+            bx = by = bz = 0.0          # dB/dt
+            dps = 0.0                   # d(psi/c_h)/dt
+            kbx = kby = kbz = 0.0       # the cleaning part of dB/dt
+            dvb = 0.0                   # div B (antisymmetric)
+            cx = cy = cz = 0.0          # curl B
             if do_mhd:
                 Bax, Bay, Baz = B[a, 0], B[a, 1], B[a, 2]
-                bhat = borve_factor(P[a], Bax * Bax + Bay * Bay + Baz * Baz) if do_tensile else 0.0
-                psia = psi[a] if do_clean else 0.0
-                psicha = psi_ch[a] if do_clean else 0.0
-                cha = ch[a] if do_clean else 0.0
-                i0x = i0y = i0z = 0.0      # ideal (pressure + Lorentz) acceleration: a0
-                tdiv = 0.0                  # (div B)^sym / rho for the tensile correction
-                bx = by = bz = 0.0          # dB/dt
-                dps = 0.0                   # d(psi/c_h)/dt
-                kbx = kby = kbz = 0.0       # the cleaning part of dB/dt
-                dvb = 0.0                   # div B (antisymmetric)
-                cx = cy = cz = 0.0          # curl B
+                if do_tensile:
+                    bhat = borve_factor(P[a], Bax * Bax + Bay * Bay + Baz * Baz)
+                if do_clean:
+                    psia = psi[a]
+                    psicha = psi_ch[a]
+                    cha = ch[a]
             m = select_pairs(xa, ya, za, H2a, buf, nc, sel)
             for jj in range(m):
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
@@ -224,6 +231,9 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                     i0x -= bhat * Bax * tdiv
                     i0y -= bhat * Bay * tdiv
                     i0z -= bhat * Baz * tdiv
+                    # its work on the kinetic energy: the correction is not conservative
+                    # (paper sect. 2.3), so the energy budget books it separately
+                    dEtens[a] = -mass[a] * bhat * tdiv * (va0 * Bax + va1 * Bay + va2 * Baz)
                 a0[a, 0] = i0x
                 a0[a, 1] = i0y
                 a0[a, 2] = i0z
