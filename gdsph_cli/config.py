@@ -774,6 +774,8 @@ def features(cfg: Config) -> frozenset[str]:
         f.add("mhd")
         if cfg.mhd.cleaning:
             f.add("cleaning")
+        if cfg.mhd.tensile_correction:
+            f.add("tensile")
     return frozenset(f)
 
 

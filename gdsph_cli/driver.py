@@ -244,6 +244,7 @@ class Run:
                "wall_s": wall, "updates_per_s": n_active / wall if wall > 0 else 0.0}
         row.update(conserved(self.parts, self.comm))
         row["E_clean"] = s.get("E_clean", 0.0)
+        row["W_tensile"] = s.get("W_tensile", 0.0)
         if log is not None:
             log.write(row)
         return row
@@ -285,6 +286,8 @@ class Run:
             s["step"] += 1
             s["E_clean"] = s.get("E_clean", 0.0) + self.comm.allreduce_sum(
                 getattr(self.solver, "clean_removed_step", 0.0))
+            s["W_tensile"] = s.get("W_tensile", 0.0) + self.comm.allreduce_sum(
+                getattr(self.solver, "tensile_work_step", 0.0))
             wall = _time.time() - wall0
             n_act = self._n_global()
             self._log(log, dt, n_act, wall)
@@ -336,7 +339,7 @@ def _fmt_dur(sec) -> str:
 
 def _new_state(time0: float, seed: int) -> dict:
     rng = np.random.default_rng(seed)
-    return {"time": float(time0), "step": 0, "snap_no": 0, "ckpt_no": 0, "E_clean": 0.0,
+    return {"time": float(time0), "step": 0, "snap_no": 0, "ckpt_no": 0, "E_clean": 0.0, "W_tensile": 0.0,
             "next_snap_t": math.inf, "next_ckpt_t": math.inf,
             "rng": rng.bit_generator.state}
 

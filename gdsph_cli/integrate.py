@@ -95,6 +95,7 @@ def kdk_step(solver, time: float, dt: float) -> float:
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
     clean_rate0 = float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
+    tens_rate0 = float(p.dEtens[:n].sum()) if p.has("dEtens") else 0.0
     kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
     predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, evolve_u)
     for x, xp, xd in _mhd_fields(p):
@@ -116,4 +117,7 @@ def kdk_step(solver, time: float, dt: float) -> float:
     # field energy the cleaning removed this step (trapezoid, this rank's particles)
     clean_rate1 = float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
     solver.clean_removed_step = -half * (clean_rate0 + clean_rate1)
+    # kinetic energy the tensile correction added this step (same quadrature)
+    tens_rate1 = float(p.dEtens[:n].sum()) if p.has("dEtens") else 0.0
+    solver.tensile_work_step = half * (tens_rate0 + tens_rate1)
     return t_new

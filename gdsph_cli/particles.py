@@ -72,6 +72,7 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("dpsi_ch", 1, F8, "cleaning", False, "d(psi/c_h)/dt"),
     FieldSpec("psi", 1, F8, "cleaning", False, "psi = c_h (psi/c_h), for output"),
     FieldSpec("dEclean", 1, F8, "cleaning", False, "m B.(dB/dt)_clean / rho: field energy rate of the cleaning"),
+    FieldSpec("dEtens", 1, F8, "tensile", False, "m v.(dv/dt)_tensile: work rate of the tensile correction"),
 )
 
 FIELD_BY_NAME = {f.name: f for f in FIELDS}

@@ -227,7 +227,8 @@ class Solver:
                    t.courant, t.eta_diff,
                    p.acc, p.udot, p.dt, self._arr("dBdt", True), self._arr("dpsi_ch"),
                    self._arr("divB"), self._arr("J"), self._arr("divB_err"),
-                   self._arr("a0", True), self._arr("dEclean"), self.scratch.f, self.scratch.i)
+                   self._arr("a0", True), self._arr("dEclean"), self._arr("dEtens"),
+                   self.scratch.f, self.scratch.i)
         if not self.eos.evolves_u:
             p.udot[:] = 0.0
         n = p.n_local

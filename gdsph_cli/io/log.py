@@ -17,6 +17,7 @@ COLUMNS: tuple[str, ...] = (
     "time", "step", "dt", "n_active", "E_kin", "E_therm", "E_mag", "E_pot", "E_tot",
     "px", "py", "pz", "Lx", "Ly", "Lz", "divB_mean", "divB_max", "wall_s", "updates_per_s",
     "E_clean",          # magnetic energy removed by divergence cleaning so far (issue 4)
+    "W_tensile",        # work done by the (non-conservative) tensile correction so far
 )
 INT_COLUMNS = frozenset({"step", "n_active"})
 HEADER = ",".join(COLUMNS) + "\n"
