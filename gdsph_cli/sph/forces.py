@@ -150,6 +150,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                 dua = pa_f * vdotr
                 vfb = vf[b]
                 vs = 2.0 * max(vfa, vfb)
+                inv_rs = 0.0                # defined on every path (see the MHD note above)
                 if do_av or do_turb:
                     inv_rs = 1.0 / (rhoa + rho[b])
                 fvisc = 0.0

@@ -48,14 +48,21 @@ def log_columns(outdir: Path) -> dict:
 
 
 def bookkeeping(log: dict) -> dict:
-    """dE_tot = E_tot(t) - E_tot(0) against -E_clean(t), at the end and as a history."""
+    """dE_tot = E_tot(t) - E_tot(0) against -E_clean(t), at the end and as a history.
+
+    The tensile correction (physics.md 5.3) is not energy-conserving either; its work
+    W_tensile (log.csv) is reported beside, and `rel_mismatch_with_tensile` compares dE_tot
+    with -E_clean + W_tensile. Where beta >= 2 everywhere (the loop) W_tensile is 0."""
     dE = log["E_tot"] - log["E_tot"][0]
     clean = log["E_clean"]
+    wt = log["W_tensile"] if "W_tensile" in log else np.zeros_like(clean)
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.where(clean != 0.0, np.abs(dE + clean) / np.abs(clean), np.nan)
+        rel_t = np.where(clean != 0.0, np.abs(dE + clean - wt) / np.abs(clean), np.nan)
     return {"dE_tot": float(dE[-1]), "minus_E_clean": float(-clean[-1]),
-            "rel_mismatch": float(rel[-1]), "E_tot0": float(log["E_tot"][0]),
-            "E_mag0": float(log["E_mag"][0]),
+            "W_tensile": float(wt[-1]),
+            "rel_mismatch": float(rel[-1]), "rel_mismatch_with_tensile": float(rel_t[-1]),
+            "E_tot0": float(log["E_tot"][0]), "E_mag0": float(log["E_mag"][0]),
             "rel_mismatch_max_after_t": _max_after(log["time"], rel)}
 
 

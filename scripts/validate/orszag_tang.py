@@ -77,7 +77,9 @@ def main(argv=None):
               f"cpu={r['cpu_s']:.0f}s ({r['cpu_per_step']:.2f} s/step) "
               f"E_mag/E_mag0(end)={r['E_mag_rel'][-1]:.4f} <eps>max={r['divB_mean_max']:.3g} "
               f"(10^{np.log10(r['divB_mean_max']):.2f}) dE_tot={b['dE_tot']:.4e} "
-              f"-E_clean={b['minus_E_clean']:.4e} mismatch={b['rel_mismatch']:.3f}", flush=True)
+              f"-E_clean={b['minus_E_clean']:.4e} W_tensile={b['W_tensile']:.4e} "
+              f"mismatch={b['rel_mismatch']:.3f} (with W_tensile {b['rel_mismatch_with_tensile']:.3f})",
+              flush=True)
     if a.time_only:
         return
     a.docs.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,83 @@
+"""Rotor, blast and MHD Kelvin-Helmholtz (Wissing & Shen 2020 Sects. 3.5-3.7), GDSPH and TSPH.
+
+Shared by rotor.py, blast.py and mhd_kh.py: run a scene at a given resolution in both
+formulations (one thread each), then from the snapshots and log.csv: NaN check, the mean and
+max eps_divB = h |div B| / |B| history (log.csv; the all-particle mean), E_mag(t), the energy
+budget (dE_tot against -E_clean + W_tensile), CPU seconds; slices of the fields the paper shows
+at t_end (mid-plane z, `gdsph render`, the paper's colour ranges where it gives them). The
+caller adds its own numbers (KH: the mode amplitude growth).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import _common  # noqa: F401
+from _common import check_finite, run_case, scene_config, write_json
+from advection_loop import bookkeeping, log_columns, plot_history, render
+
+import numpy as np
+
+FORMULATIONS = ("gdsph", "tsph")
+
+
+def run_scene(scene: str, nx: int, t_end: float, rundir: Path, extra=(), snapshot_dt=None,
+              formulations=FORMULATIONS, reuse=False) -> dict:
+    from gdsph_cli.io.snapshot import read_snapshot
+    runs = {}
+    for f in formulations:
+        o = [f"ic.nx={nx}", f"sph.formulation={f}", f"time.t_end={t_end}", *extra]
+        if snapshot_dt:
+            o.append(f"output.snapshot_dt={snapshot_dt}")
+        cfg = scene_config(scene, o)
+        res = run_case(cfg, f, rundir / f"{scene}_{f}_nx{nx}", reuse=reuse)
+        for path in res.snapshots:
+            check_finite(read_snapshot(path), path)       # raises on NaN / inf
+        log = log_columns(res.outdir)
+        runs[f] = dict(formulation=f, nx=nx, n_particles=res.n_particles, steps=res.steps,
+                       cpu_s=res.cpu_s, cpu_per_step=res.cpu_s / max(res.steps, 1),
+                       t_end=float(log["time"][-1]), t=log["time"].tolist(),
+                       E_mag_rel=(log["E_mag"] / log["E_mag"][0]).tolist(),
+                       divB_mean=log["divB_mean"].tolist(), divB_max=log["divB_max"].tolist(),
+                       divB_mean_max=float(log["divB_mean"].max()),
+                       divB_mean_end=float(log["divB_mean"][-1]),
+                       divB_mean_time_avg=float(np.mean(log["divB_mean"])),
+                       bookkeeping=bookkeeping(log), snapshots=res.snapshots)
+    return runs
+
+
+def slices(runs: dict, docs: Path, fields: dict, t=None) -> None:
+    """fields: name -> (vmin, vmax) or None; the last snapshot (or the one at t) of each run."""
+    from gdsph_cli.io.snapshot import read_snapshot
+    for f, r in runs.items():
+        path = r["snapshots"][-1]
+        if t is not None:
+            for p in r["snapshots"]:
+                if abs(read_snapshot(p).time - t) < 1e-6:
+                    path = p
+        s = read_snapshot(path)
+        for name, vr in fields.items():
+            render(path, name, f"z={0.5 * s.box[2]:.6g}", docs / f"{name}_{f}_t{s.time:g}.png",
+                   vrange=vr)
+
+
+def histories(runs: dict, docs: Path, title: str) -> None:
+    plot_history({f.upper(): (r["t"], r["divB_mean"]) for f, r in runs.items()},
+                 docs / "eps.png", y="eps", ylabel=r"mean $\epsilon_{divB}$ (log.csv)",
+                 title=f"{title}: mean $h|\\nabla\\cdot B|/|B|$", logy=True)
+    plot_history({f.upper(): (r["t"], r["E_mag_rel"]) for f, r in runs.items()},
+                 docs / "emag.png", y="E_mag", ylabel=r"$E_{mag}(t)/E_{mag}(0)$",
+                 title=f"{title}: magnetic energy")
+
+
+def summary_line(scene: str, r: dict) -> str:
+    b = r["bookkeeping"]
+    return (f"{scene} {r['formulation']:5s} nx={r['nx']} N={r['n_particles']} steps={r['steps']} "
+            f"t={r['t_end']:.4g} cpu={r['cpu_s']:.0f}s <eps>: max {r['divB_mean_max']:.3g} "
+            f"end {r['divB_mean_end']:.3g}; E_mag end/0 {r['E_mag_rel'][-1]:.4f}; "
+            f"dE_tot {b['dE_tot']:.3e} -E_clean {b['minus_E_clean']:.3e} W_tens {b['W_tensile']:.3e}")
+
+
+def save(docs: Path, name: str, payload: dict, runs: dict) -> None:
+    payload = dict(payload, runs={f: {k: v for k, v in r.items() if k != "snapshots"}
+                                  for f, r in runs.items()})
+    write_json(docs / f"{name}.json", payload)

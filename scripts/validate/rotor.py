@@ -1,0 +1,36 @@
+"""MHD rotor (Wissing & Shen 2020 Sect. 3.5, Fig. 7; Toth 2000), t = 0.15, GDSPH and TSPH.
+
+Slices at t_end of density, pressure, |v| (Mach-like), magnetic pressure and eps_divB; mean
+eps_divB history; JSON with CPU seconds. Writes docs/validation/rotor/.
+
+    python scripts/validate/rotor.py --nx 48
+"""
+import argparse
+from pathlib import Path
+
+import _common  # noqa: F401
+from _common import DOCS
+from mhd_scene import histories, run_scene, save, slices, summary_line
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--nx", type=int, default=48)
+    ap.add_argument("--t-end", type=float, default=0.15)
+    ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
+    ap.add_argument("--docs", type=Path, default=DOCS / "rotor")
+    ap.add_argument("--reuse", action="store_true")
+    a = ap.parse_args(argv)
+    runs = run_scene("mhd-rotor", a.nx, a.t_end, a.rundir, snapshot_dt=a.t_end / 3, reuse=a.reuse)
+    for r in runs.values():
+        print(summary_line("mhd-rotor", r), flush=True)
+    a.docs.mkdir(parents=True, exist_ok=True)
+    # Toth 2000 / paper Fig. 7 ranges: rho 0.483-12.95... the paper shows rho, P, Mach, P_mag
+    slices(runs, a.docs, {"density": (0.5, 12.0), "pressure": (0.0, 2.2), "vmag": (0.0, 1.6),
+                          "Pmag": (0.0, 1.8), "eps_divB": (0.0, 0.05)})
+    histories(runs, a.docs, "MHD rotor")
+    save(a.docs, "rotor", {"scene": "mhd-rotor", "nx": a.nx}, runs)
+
+
+if __name__ == "__main__":
+    main()
