@@ -7,22 +7,15 @@ P_mag 25.2-65.9 for beta_out = 0.02), eps_divB; mean eps_divB history; JSON.
 
     python scripts/validate/blast.py --nx 32
 """
-import argparse
-from pathlib import Path
 
 import _common  # noqa: F401
 from _common import DOCS
-from mhd_scene import histories, run_scene, save, slices, summary_line
+from mhd_scene import base_parser, histories, run_scene, save, slices, summary_line
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--nx", type=int, default=32)
-    ap.add_argument("--t-end", type=float, default=0.02)
+    ap = base_parser(__doc__, 32, 0.02, DOCS / "blast")
     ap.add_argument("--beta-out", type=float, default=0.02)
-    ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
-    ap.add_argument("--docs", type=Path, default=DOCS / "blast")
-    ap.add_argument("--reuse", action="store_true")
     a = ap.parse_args(argv)
     runs = run_scene("mhd-blast", a.nx, a.t_end, a.rundir / f"beta{a.beta_out:g}",
                      extra=[f"ic.beta_out={a.beta_out}"], snapshot_dt=a.t_end / 2, reuse=a.reuse)

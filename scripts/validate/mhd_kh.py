@@ -7,24 +7,17 @@ of density, |B| and eps_divB; eps_divB and E_mag histories; JSON.
 
     python scripts/validate/mhd_kh.py --nx 48 --nz-layers 8
 """
-import argparse
-from pathlib import Path
 
 import _common  # noqa: F401
 from _common import DOCS, ic_meta, scene_config
 from kh import M_at, mode_curve, plot_growth
-from mhd_scene import histories, run_scene, save, slices, summary_line
+from mhd_scene import base_parser, histories, run_scene, save, slices, summary_line
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--nx", type=int, default=48)
+    ap = base_parser(__doc__, 48, 3.2, DOCS / "mhd_kh")
     ap.add_argument("--nz-layers", type=int, default=8)
-    ap.add_argument("--t-end", type=float, default=3.2)
     ap.add_argument("--interface", default="sharp", choices=["sharp", "smooth"])
-    ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
-    ap.add_argument("--docs", type=Path, default=DOCS / "mhd_kh")
-    ap.add_argument("--reuse", action="store_true")
     a = ap.parse_args(argv)
     extra = [f"ic.nz_layers={a.nz_layers}", f"ic.interface={a.interface}"]
     runs = run_scene("mhd-kh", a.nx, a.t_end, a.rundir / a.interface, extra=extra,

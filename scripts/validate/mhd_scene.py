@@ -20,6 +20,18 @@ import numpy as np
 FORMULATIONS = ("gdsph", "tsph")
 
 
+def base_parser(doc: str, nx: int, t_end: float, docs: Path):
+    """The options every scene script takes."""
+    import argparse
+    ap = argparse.ArgumentParser(description=doc.split("\n")[0])
+    ap.add_argument("--nx", type=int, default=nx)
+    ap.add_argument("--t-end", type=float, default=t_end)
+    ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
+    ap.add_argument("--docs", type=Path, default=docs)
+    ap.add_argument("--reuse", action="store_true", help="analyse finished runs in --rundir again")
+    return ap
+
+
 def run_scene(scene: str, nx: int, t_end: float, rundir: Path, extra=(), snapshot_dt=None,
               formulations=FORMULATIONS, reuse=False) -> dict:
     from gdsph_cli.io.snapshot import read_snapshot

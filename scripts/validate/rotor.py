@@ -5,21 +5,14 @@ eps_divB history; JSON with CPU seconds. Writes docs/validation/rotor/.
 
     python scripts/validate/rotor.py --nx 48
 """
-import argparse
-from pathlib import Path
 
 import _common  # noqa: F401
 from _common import DOCS
-from mhd_scene import histories, run_scene, save, slices, summary_line
+from mhd_scene import base_parser, histories, run_scene, save, slices, summary_line
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--nx", type=int, default=48)
-    ap.add_argument("--t-end", type=float, default=0.15)
-    ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
-    ap.add_argument("--docs", type=Path, default=DOCS / "rotor")
-    ap.add_argument("--reuse", action="store_true")
+    ap = base_parser(__doc__, 48, 0.15, DOCS / "rotor")
     a = ap.parse_args(argv)
     runs = run_scene("mhd-rotor", a.nx, a.t_end, a.rundir, snapshot_dt=a.t_end / 3, reuse=a.reuse)
     for r in runs.values():
