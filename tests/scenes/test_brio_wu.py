@@ -56,7 +56,8 @@ def test_fast_speeds_bound_the_reference_waves(reference):
 
 
 CASES = [pytest.param(f, q, marks=pytest.mark.xfail(
-    strict=True, reason="not met: TSPH L1(v_x) 0.0786 (nx = 64) -> 0.0787 (nx = 128), 8 x 8"))
+    strict=True, reason="not met: TSPH L1(v_x) 0.0756 (nx = 64) -> 0.0798 (nx = 128), 8 x 8 "
+    "(measured after the cleaning fix of 2026-12-16)"))
     if (f, q) == ("tsph", "vx") else (f, q) for f in FORMULATIONS for q in QUANTITIES]
 
 
@@ -70,7 +71,7 @@ def test_brio_wu_errors_fall_with_resolution(final_snapshots, reference, formula
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="not met: max |B_x - 0.75| / 0.75 measured GDSPH "
-                   "0.079, 0.063, TSPH 0.031, 0.024 (nx = 64, 128; 8 x 8), in the contact / "
+                   "0.037, 0.041, TSPH 0.021, 0.022 (nx = 64, 128; 8 x 8), in the contact / "
                    "compound-wave region x = 2.0-2.25 and its mirror image; the bar is 1 %")
 @pytest.mark.parametrize("formulation", FORMULATIONS)
 def test_brio_wu_bx_within_one_percent(final_snapshots, formulation):

@@ -9,9 +9,12 @@ E_tot(t) - E_tot(0) = -E_clean(t) within 10 % of E_clean.
 CI size: nx = 32 (32 x 37 x 12 = 14208 particles) to t = 0.5, when the shocks have formed
 (Orszag & Tang 1979; paper Fig. 5 at t = 0.5). One run shared by both tests.
 
-Measured: nx = 32, t = 0.5: mean eps_divB 1.0e-4 at t = 0, 3.5e-3 after the first steps,
-max 0.66, 0.136 at t = 0.5 (the bar is not met: strict xfail); nx = 64 (validate script, stopped
-at t = 0.24): 10^-4.5 at t = 0, 10^-2.47 at t = 0.086, 10^-1.5 at t = 0.2.
+Measured after the cleaning fix of 2026-12-16 (which had left psi undamped): nx = 32, t = 0.5:
+mean eps_divB max 10^-1.74 (the bar is not met: strict xfail); validate script, nx = 64 to
+t = 1: 0.0028 at t = 0.25, 0.0099 at 0.5, 0.012 at 1 (GDSPH; TSPH 0.0035, 0.012, 0.013).
+The budget: besides cleaning, the tensile correction does work W_tensile (log.csv) and the
+dB/dt form with the averaged kernel is not exactly energy-conserving, so at nx = 32, t = 0.25
+dE_tot = -1.84e-5 against -E_clean = -2.6e-6 (strict xfail).
 """
 from pathlib import Path
 
@@ -43,7 +46,7 @@ def ot_log(tmp_path_factory):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue bar <eps_divB> <= 10^-2.5 not met: at nx = 32 the "
-                   "mean reaches 0.66 (10^-0.18), 0.14 at t = 0.5; nx = 64: above 10^-2.5 from t = 0.09")
+                   "mean reaches 10^-1.74; nx = 64: above 10^-2.5 from t = 0.25 (0.012 at t = 1)")
 def test_orszag_tang_divergence_error(ot_log):
     log = ot_log
     assert log["time"][-1] == pytest.approx(T_END)
@@ -55,9 +58,9 @@ def test_orszag_tang_divergence_error(ot_log):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue bar not met: in Orszag-Tang E_tot changes by more "
-                   "than the cleaning removes (nx = 32, t = 0.25, Courant 0.2: dE_tot = -4.9e-5, "
-                   "-E_clean = -2.2e-6); the tensile correction, active where beta < 2, does work "
-                   "that is not energy-conserving by design and is not yet booked")
+                   "than the cleaning removes (nx = 32, t = 0.25, Courant 0.2: dE_tot = -1.84e-5, "
+                   "-E_clean = -2.6e-6): the tensile correction (W_tensile in log.csv) and the "
+                   "averaged-kernel dB/dt form are not energy-conserving")
 def test_orszag_tang_energy_bookkeeping(tmp_path):
     """Checked with the Courant factor 0.2 (at 0.4 the cleaning wave is under-resolved in time,
     see test_advection_loop.py)."""
@@ -71,6 +74,7 @@ def test_orszag_tang_energy_bookkeeping(tmp_path):
     log = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     dE = log["E_tot"][-1] - log["E_tot"][0]
     removed = log["E_clean"][-1]
-    print(f"E_tot(t) - E_tot(0) = {dE:.4e}, -E_clean = {-removed:.4e}, E_tot(0) = {log['E_tot'][0]:.6f}")
+    print(f"E_tot(t) - E_tot(0) = {dE:.4e}, -E_clean = {-removed:.4e}, "
+          f"W_tensile = {log['W_tensile'][-1]:.4e}, E_tot(0) = {log['E_tot'][0]:.6f}")
     assert removed > 0.0
     assert abs(dE + removed) <= 0.1 * abs(removed)

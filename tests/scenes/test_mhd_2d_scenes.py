@@ -1,0 +1,93 @@
+"""Rotor, magnetised blast and MHD Kelvin-Helmholtz (paper Sects. 3.5-3.7) at CI size.
+
+Each runs to the paper's end time (KH: t = 1.2, into the nonlinear growth) at reduced
+resolution and is checked against what holds independently of the code:
+* finite fields throughout (the run stops loudly otherwise);
+* the energy budget: AV, resistivity and conduction conserve E_tot, so
+  E_tot(t) - E_tot(0) = -E_clean + W_tensile (cleaning removes field energy, the tensile
+  correction does work, physics.md 5.3 and 7) up to what the scheme itself does not conserve:
+  the time-integration error and, in the dB/dt form with the averaged kernel gradient, the
+  mismatch between the SPH divergence in the induction / magnetic-pressure terms and the
+  summation density in E_mag = sum m B^2 / 2 rho. Bounded here by 2e-3 of E_tot(0): measured
+  rotor 2.8e-4, blast (beta_out = 0.02) 1.03e-3 at Courant 0.4, 1.08e-3 at 0.2, 1.10e-3 at 0.1
+  (so not a time-step error), blast (2e-3) 1.8e-4, MHD KH 0.7-1.3e-4;
+* the rotor spins down (magnetic braking: torsional Alfven waves carry the gas's angular
+  momentum into the field, Toth 2000), so the gas's L_z falls;
+* MHD KH: the mode grows faster with GDSPH than with TSPH (paper Sect. 3.7, as in hydro).
+scripts/validate/{rotor,blast,mhd_kh}.py run the same at higher resolution with figures.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import gdsph_cli
+from gdsph_cli import config, driver
+from gdsph_cli.io.log import read_log
+from gdsph_cli.io.snapshot import read_snapshot
+
+PARAMS = Path(gdsph_cli.__file__).parent / "params"
+
+
+def _cfg(scene, tmp, ic, t_end, formulation="gdsph", snapshot_dt=None):
+    d = yaml.safe_load((PARAMS / f"{scene}.yaml").read_text())
+    d["ic"].update(ic)
+    d["sph"]["formulation"] = formulation
+    d["time"]["t_end"] = t_end
+    d["output"] = {"dir": str(tmp), "snapshot_dt": snapshot_dt}
+    d["parallel"] = {"threads": 1}
+    return config.config_from_dict(d, f"<{scene}>")
+
+
+def _run(scene, tmp, ic, t_end, formulation="gdsph", snapshot_dt=None):
+    cfg = _cfg(scene, tmp, ic, t_end, formulation, snapshot_dt)
+    assert driver.run(cfg, outdir=str(tmp), quiet=True) == 0
+    rows = read_log(str(tmp / "log.csv"))
+    log = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    assert log["time"][-1] == pytest.approx(t_end)
+    return log
+
+
+def _budget(log):
+    dE = log["E_tot"][-1] - log["E_tot"][0]
+    booked = -log["E_clean"][-1] + log["W_tensile"][-1]
+    print(f"dE_tot = {dE:.4e}, -E_clean + W_tensile = {booked:.4e} "
+          f"(E_clean {log['E_clean'][-1]:.3e}, W_tensile {log['W_tensile'][-1]:.3e}), "
+          f"E_tot(0) = {log['E_tot'][0]:.5g}; <eps_divB> max {log['divB_mean'].max():.3g}")
+    return abs(dE - booked) / abs(log["E_tot"][0])
+
+
+@pytest.mark.slow
+def test_rotor_spins_down_and_keeps_its_energy_budget(tmp_path):
+    log = _run("mhd-rotor", tmp_path, {"nx": 24}, 0.15)
+    assert np.all(np.isfinite(log["E_tot"]))
+    assert _budget(log) < 2e-3
+    print(f"L_z: {log['Lz'][0]:.5g} -> {log['Lz'][-1]:.5g}")
+    assert log["Lz"][-1] < 0.9 * log["Lz"][0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("beta_out", [0.02, 2e-3])
+def test_blast_keeps_its_energy_budget(tmp_path, beta_out):
+    log = _run("mhd-blast", tmp_path, {"nx": 16, "beta_out": beta_out}, 0.02)
+    assert np.all(np.isfinite(log["E_tot"]))
+    assert _budget(log) < 2e-3
+
+
+@pytest.mark.slow
+def test_mhd_kh_grows_faster_with_gdsph(tmp_path):
+    from gdsph_cli.analysis.kh import mode_amplitude
+    M = {}
+    for f in ("gdsph", "tsph"):
+        out = tmp_path / f
+        log = _run("mhd-kh", out, {"nx": 24, "nz_layers": 8}, 1.2, f, snapshot_dt=0.6)
+        assert _budget(log) < 2e-3
+        cfg = _cfg("mhd-kh", out, {"nx": 24, "nz_layers": 8}, 1.2, f)
+        y_int = config.ic_generator(cfg).build(config.ic_params(cfg)).meta["y_interfaces"]
+        s = read_snapshot(str(sorted(out.glob("snapshot_*.h5"))[-1]))
+        a = s.arrays
+        M[f] = mode_amplitude(a["pos"], a["vel"], a["mass"], a["rho"], s.box,
+                              y_interfaces=np.asarray(y_int) / s.box[1])
+    print(f"mode amplitude at t = 1.2: GDSPH {M['gdsph']:.4f}, TSPH {M['tsph']:.4f}")
+    assert M["gdsph"] > M["tsph"]
