@@ -10,8 +10,8 @@ Price 2012 regard mean errors of 1e-2 and below as well cleaned). Pairing: d_nn 
 two particles sit well inside each other's kernel core (the lattice has ~0.55).
 
 Run lengths: one fast crossing time of the box (scripts/validate/extremes.py keeps c_f = 1 at
-every beta); with the correction the low-beta lattice starts to clump after ~1.5 crossing times
-(docs/validation/extremes/README.md), so this test does not cover longer runs.
+every beta, and runs two crossing times at nx = 16: every case stays at d_nn/h >= 0.52 with the
+correction, docs/validation/extremes/README.md).
 """
 import sys
 from pathlib import Path
