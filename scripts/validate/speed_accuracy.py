@@ -59,13 +59,20 @@ def main():
     ap.add_argument("--forms", nargs="+", default=["gdsph", "tsph"])
     ap.add_argument("--rundir", default="/tmp/gdsph-speed-accuracy")
     ap.add_argument("--reuse", action="store_true", help="re-analyse finished runs")
+    ap.add_argument("--knobs", nargs="+", metavar="KERNEL/NGB",
+                    help="a subset of " + " ".join(f"{k}/{n}" for k, n in KNOBS))
+    ap.add_argument("--json", help="output name in docs/validation/speed_accuracy/ "
+                    "(default: <scene>.json)")
     a = ap.parse_args()
+    knobs = KNOBS
+    if a.knobs:
+        knobs = [(k, int(n)) for k, n in (x.split("/") for x in a.knobs)]
     scene, measure, key, t_default = SCENES[a.scene]
     t_end = a.t_end if a.t_end is not None else t_default
     rows = []
     print(f"| {a.scene} | kernel/N_ngb | nx | N | formulation | {key} | CPU s |\n"
           f"|---|---|---|---|---|---|---|")
-    for kern, ngb in KNOBS:
+    for kern, ngb in knobs:
         for nx in a.nx:
             for form in a.forms:
                 cfg = scene_config(scene, [f"ic.nx={nx}", f"sph.kernel={kern}",
@@ -78,7 +85,7 @@ def main():
                              "N": res.n_particles, "cpu_s": res.cpu_s, **m})
                 print(f"| | {kern}/{ngb} | {nx} | {res.n_particles} | {form} | "
                       f"{m.get(key, float('nan')):.3e} | {res.cpu_s:.1f} |", flush=True)
-    write_json(DOCS / "speed_accuracy" / f"{a.scene}.json",
+    write_json(DOCS / "speed_accuracy" / (a.json or f"{a.scene}.json"),
                {"scene": scene, "t_end": t_end, "rows": rows})
 
 
