@@ -80,6 +80,16 @@ def _mhd_fields(p):
     return out
 
 
+# Energy-budget rates (sum over this rank's particles), integrated by the trapezoid over a
+# step: name -> solver attribute holding the step's integral (sign: energy gained)
+_BUDGET = (("dEclean", "clean_removed_step", -1.0),    # field energy the cleaning removes
+           ("dEtens", "tensile_work_step", 1.0))       # work of the tensile correction
+
+
+def _budget_rates(p, n) -> list[float]:
+    return [float(p.arrays[name][:n].sum()) if p.has(name) else 0.0 for name, _, _ in _BUDGET]
+
+
 def global_dt(parts, dt_max=None) -> float:
     dt = float(parts.local("dt").min())
     if dt_max is not None:
@@ -94,8 +104,7 @@ def kdk_step(solver, time: float, dt: float) -> float:
     evolve_u = solver.eos.evolves_u
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
-    clean_rate0 = float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
-    tens_rate0 = float(p.dEtens[:n].sum()) if p.has("dEtens") else 0.0
+    rates0 = _budget_rates(p, n)
     kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
     predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, evolve_u)
     for x, xp, xd in _mhd_fields(p):
@@ -114,10 +123,6 @@ def kdk_step(solver, time: float, dt: float) -> float:
     for x, xp, xd in _mhd_fields(p):
         kick_field(p.arrays[x], p.arrays[xd], half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
-    # field energy the cleaning removed this step (trapezoid, this rank's particles)
-    clean_rate1 = float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
-    solver.clean_removed_step = -half * (clean_rate0 + clean_rate1)
-    # kinetic energy the tensile correction added this step (same quadrature)
-    tens_rate1 = float(p.dEtens[:n].sum()) if p.has("dEtens") else 0.0
-    solver.tensile_work_step = half * (tens_rate0 + tens_rate1)
+    for (_, attr, sign), r0, r1 in zip(_BUDGET, rates0, _budget_rates(p, n)):
+        setattr(solver, attr, sign * half * (r0 + r1))
     return t_new

@@ -8,7 +8,9 @@ resolution and is checked against what holds independently of the code:
   correction does work, physics.md 5.3 and 7) up to what the scheme itself does not conserve:
   the time-integration error and, in the dB/dt form with the averaged kernel gradient, the
   mismatch between the SPH divergence in the induction / magnetic-pressure terms and the
-  summation density in E_mag = sum m B^2 / 2 rho. Bounded here by 2e-3 of E_tot(0): measured
+  summation density in E_mag = sum m B^2 / 2 rho. Bounded here by 1e-3 of E_tot(0) (2e-3 for
+  the beta_out = 0.02 blast), and where W_tensile dominates, booking it must halve the residual:
+  measured
   rotor 2.8e-4, blast (beta_out = 0.02) 1.03e-3 at Courant 0.4, 1.08e-3 at 0.2, 1.10e-3 at 0.1
   (so not a time-step error), blast (2e-3) 1.8e-4, MHD KH 0.7-1.3e-4;
 * the rotor spins down (magnetic braking: torsional Alfven waves carry the gas's angular
@@ -49,20 +51,28 @@ def _run(scene, tmp, ic, t_end, formulation="gdsph", snapshot_dt=None):
     return log
 
 
-def _budget(log):
+def _budget(log, without_tensile=False):
+    """|dE_tot - (-E_clean + W_tensile)| / E_tot(0); with `without_tensile` also the same
+    residual with W_tensile left out, to show that booking the correction's work matters."""
     dE = log["E_tot"][-1] - log["E_tot"][0]
     booked = -log["E_clean"][-1] + log["W_tensile"][-1]
     print(f"dE_tot = {dE:.4e}, -E_clean + W_tensile = {booked:.4e} "
           f"(E_clean {log['E_clean'][-1]:.3e}, W_tensile {log['W_tensile'][-1]:.3e}), "
           f"E_tot(0) = {log['E_tot'][0]:.5g}; <eps_divB> max {log['divB_mean'].max():.3g}")
-    return abs(dE - booked) / abs(log["E_tot"][0])
+    E0 = abs(log["E_tot"][0])
+    res = abs(dE - booked) / E0
+    if without_tensile:
+        return res, abs(dE + log["E_clean"][-1]) / E0
+    return res
 
 
 @pytest.mark.slow
 def test_rotor_spins_down_and_keeps_its_energy_budget(tmp_path):
     log = _run("mhd-rotor", tmp_path, {"nx": 24}, 0.15)
     assert np.all(np.isfinite(log["E_tot"]))
-    assert _budget(log) < 2e-3
+    res, res_no_w = _budget(log, without_tensile=True)
+    assert res < 1e-3                       # measured 2.8e-4
+    assert res < 0.5 * res_no_w             # the correction's work is what closes it
     print(f"L_z: {log['Lz'][0]:.5g} -> {log['Lz'][-1]:.5g}")
     assert log["Lz"][-1] < 0.9 * log["Lz"][0]
 
@@ -72,7 +82,13 @@ def test_rotor_spins_down_and_keeps_its_energy_budget(tmp_path):
 def test_blast_keeps_its_energy_budget(tmp_path, beta_out):
     log = _run("mhd-blast", tmp_path, {"nx": 16, "beta_out": beta_out}, 0.02)
     assert np.all(np.isfinite(log["E_tot"]))
-    assert _budget(log) < 2e-3
+    res, res_no_w = _budget(log, without_tensile=True)
+    assert res < 2e-3
+    if beta_out < 0.01:
+        # strong field: the correction's work dominates the budget (measured residual 1.8e-4
+        # with it, 5.2e-4 without); at beta_out = 0.02 the scheme's own mismatch (1.0e-3) is
+        # larger than W_tensile, so only the bound applies there
+        assert res < 1e-3 and res < 0.5 * res_no_w
 
 
 @pytest.mark.slow
@@ -82,7 +98,7 @@ def test_mhd_kh_grows_faster_with_gdsph(tmp_path):
     for f in ("gdsph", "tsph"):
         out = tmp_path / f
         log = _run("mhd-kh", out, {"nx": 24, "nz_layers": 8}, 1.2, f, snapshot_dt=0.6)
-        assert _budget(log) < 2e-3
+        assert _budget(log) < 1e-3          # measured 0.7-1.3e-4
         cfg = _cfg("mhd-kh", out, {"nx": 24, "nz_layers": 8}, 1.2, f)
         y_int = config.ic_generator(cfg).build(config.ic_params(cfg)).meta["y_interfaces"]
         s = read_snapshot(str(sorted(out.glob("snapshot_*.h5"))[-1]))
