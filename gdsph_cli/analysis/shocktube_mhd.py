@@ -111,6 +111,16 @@ def particle_quantities(snap, gamma: float) -> dict[str, np.ndarray]:
             "u": a["u"], "vol": a["mass"] / a["rho"]}
 
 
+def binned_max_dev(x, q, q0: float, dx: float, length: float) -> float:
+    """max over slabs of width dx of |<q>_slab - q0| / |q0| (empty slabs skipped)."""
+    nb = max(int(length / dx), 1)
+    k = np.minimum((np.asarray(x) / length * nb).astype(np.int64), nb - 1)
+    cnt = np.bincount(k, minlength=nb)
+    tot = np.bincount(k, weights=q, minlength=nb)
+    m = cnt > 0
+    return float(np.max(np.abs(tot[m] / cnt[m] - q0)) / abs(q0))
+
+
 def brio_wu_errors(snap, ref: dict, gamma: float = 2.0, x_interface: float = 2.0,
                    meta: dict | None = None) -> dict:
     """L1 errors of rho, vx, vy, By, P in the wave window, and the B_x deviation everywhere.
@@ -130,4 +140,10 @@ def brio_wu_errors(snap, ref: dict, gamma: float = 2.0, x_interface: float = 2.0
         out[f"{q}_vol"] = l1_error(x, p[q][sel], exact, weights=p["vol"][sel])
     bx0 = left.Bx
     out["Bx_max_rel_dev"] = float(np.max(np.abs(p["Bx"] - bx0)) / abs(bx0))
+    # The same for the profile: B_x averaged over the cross-section in slabs one smoothing
+    # length of the undisturbed left state wide (the resolution of a 1D plot of the tube).
+    h = snap.arrays["h"]
+    undisturbed = np.abs(p["rho"] - left.rho) < 0.01 * left.rho
+    dx = float(np.median(h[undisturbed])) if undisturbed.any() else float(np.median(h))
+    out["Bx_profile_max_rel_dev"] = binned_max_dev(p["x"], p["Bx"], bx0, dx, float(snap.box[0]))
     return out

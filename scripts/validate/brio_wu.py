@@ -26,7 +26,6 @@ from _common import DOCS, DPI, check_finite, run_case, scene_config, write_json
 
 from gdsph_cli.analysis.shocktube_mhd import reference_path
 
-
 GAMMA = 2.0
 REF = reference_path()
 X_INTERFACE = 2.0
@@ -38,6 +37,7 @@ def plot_profiles(snaps: dict, ref: dict, window, path: Path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from gdsph_cli.analysis.shocktube_mhd import particle_quantities
     from gdsph_cli.io.snapshot import read_snapshot
     fig, axes = plt.subplots(2, 3, figsize=(11, 5.6))
@@ -63,7 +63,11 @@ def plot_profiles(snaps: dict, ref: dict, window, path: Path):
 
 
 def main(argv=None):
-    from gdsph_cli.analysis.shocktube_mhd import QUANTITIES, brio_wu_errors, read_reference
+    from gdsph_cli.analysis.shocktube_mhd import (
+        QUANTITIES,
+        brio_wu_errors,
+        read_reference,
+    )
     from gdsph_cli.io.snapshot import read_snapshot
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--res", default="128,256")
@@ -72,19 +76,23 @@ def main(argv=None):
     ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
     ap.add_argument("--docs", type=Path, default=DOCS / "brio_wu")
     ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="parameter override for every run, as gdsph run --set (repeatable)")
+    ap.add_argument("--tag", default="", help="suffix of the run directories (for --set runs)")
     a = ap.parse_args(argv)
     res = [int(n) for n in a.res.split(",")]
     ref = read_reference(REF)
     a.docs.mkdir(parents=True, exist_ok=True)
     out = {"scene": "brio-wu", "t_end": 0.2, "ny_left": a.ny, "nz_left": a.ny, "reference": REF,
-           "l1": "particle mean |q - q_ref| in the wave window; *_vol: volume-weighted", "runs": {}}
+           "l1": "particle mean |q - q_ref| in the wave window; *_vol: volume-weighted",
+           "overrides": a.overrides, "runs": {}}
     finest, window = {}, None
     for f in a.formulations.split(","):
         rows = {}
         for nx in res:
             cfg = scene_config("brio-wu", [f"ic.nx={nx}", f"ic.ny_left={a.ny}", f"ic.nz_left={a.ny}",
-                                           f"sph.formulation={f}", "time.t_end=0.2"])
-            r = run_case(cfg, f, a.rundir / f"brio_wu_{f}_nx{nx}_ny{a.ny}", reuse=a.reuse)
+                                           f"sph.formulation={f}", "time.t_end=0.2", *a.overrides])
+            r = run_case(cfg, f, a.rundir / f"brio_wu_{f}_nx{nx}_ny{a.ny}{a.tag}", reuse=a.reuse)
             s = read_snapshot(r.snapshots[-1])
             check_finite(s, r.snapshots[-1])
             e = brio_wu_errors(s, ref, GAMMA, X_INTERFACE)
@@ -94,7 +102,8 @@ def main(argv=None):
             finest[f"{f.upper()} nx={nx}"] = r.snapshots[-1]
             print(f"{f:6s} nx={nx:4d} N={r.n_particles:6d} steps={r.steps} cpu={r.cpu_s:7.1f}s "
                   + " ".join(f"L1({q})={e[q]:.4g}" for q in QUANTITIES)
-                  + f" Bx_dev={e['Bx_max_rel_dev']:.3g}", flush=True)
+                  + f" Bx_dev={e['Bx_max_rel_dev']:.3g} (profile {e['Bx_profile_max_rel_dev']:.3g})",
+                  flush=True)
         orders = {q: [math.log(rows[res[i]][q] / rows[res[i + 1]][q]) / math.log(res[i + 1] / res[i])
                       for i in range(len(res) - 1)] for q in QUANTITIES}
         out["runs"][f] = {"errors": {str(n): rows[n] for n in res}, "orders": orders}

@@ -80,3 +80,15 @@ def test_brio_wu_bx_within_one_percent(final_snapshots, formulation):
             for nx in RES]
     print(formulation, "max |Bx - 0.75|/0.75 =", devs)
     assert max(devs) < 0.01
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_brio_wu_bx_profile_within_one_percent(final_snapshots, reference, formulation):
+    """The B_x profile (cross-section average in slabs one smoothing length wide, what a 1D
+    plot of the tube resolves) stays within 1 % of 0.75: the per-particle scatter of the test
+    above is post-shock disorder, not a systematic change of the normal field."""
+    devs = [brio_wu_errors(final_snapshots[formulation, nx], reference, 2.0, 2.0)
+            ["Bx_profile_max_rel_dev"] for nx in RES]
+    print(formulation, "profile max |<Bx> - 0.75|/0.75 =", devs)
+    assert max(devs) < 0.01
