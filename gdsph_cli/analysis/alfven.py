@@ -13,3 +13,25 @@ def alfven_l1(snap, params) -> float:
     e_perp = np.array([-np.sin(theta), np.cos(theta), 0.0])
     bperp_exact, _ = alfven_exact(snap.arrays["pos"], snap.time, params)
     return float(np.mean(np.abs(snap.arrays["B"] @ e_perp - bperp_exact)))
+
+
+def alfven_fit(snap, params) -> dict:
+    """Split the error into dispersion and dissipation: least-squares fit of
+    B_perp = a sin(phi) + c cos(phi), phi = 2 pi x_par / lambda, against the particles.
+
+    Returns the amplitude ratio sqrt(a^2 + c^2) / amplitude, the phase lag (radians, the exact
+    phase minus the fitted one, wrapped to (-pi, pi]; > 0: the wave is slow), the relative
+    wave-speed error -lag / (2 pi v_A t / lambda) and the rms residual of the fit."""
+    from ..ics.alfven import alfven_geometry, alfven_speed
+    theta = np.deg2rad(params.theta_deg)
+    e_perp = np.array([-np.sin(theta), np.cos(theta), 0.0])
+    pos = np.asarray(snap.arrays["pos"], dtype=np.float64)
+    phi = 2.0 * np.pi * (pos @ alfven_geometry(params).k_hat) / params.wavelength
+    b = np.asarray(snap.arrays["B"], dtype=np.float64) @ e_perp
+    A = np.column_stack([np.sin(phi), np.cos(phi)])
+    (a, c), *_ = np.linalg.lstsq(A, b, rcond=None)
+    travelled = 2.0 * np.pi * alfven_speed(params) * snap.time / params.wavelength
+    lag = float(np.angle(np.exp(1j * (travelled - np.arctan2(c, a)))))
+    return {"amplitude_ratio": float(np.hypot(a, c) / params.amplitude), "phase_lag": lag,
+            "speed_error": -lag / travelled if travelled > 0 else 0.0,
+            "residual_rms": float(np.sqrt(np.mean((b - A @ np.array([a, c])) ** 2)))}

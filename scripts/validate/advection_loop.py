@@ -73,9 +73,12 @@ def _max_after(t, rel, frac=0.1):
 
 
 def eps_history(snapshots, B_cut: float | None = None) -> dict:
-    """Per snapshot: t, mean eps over all particles, over |B| > B_cut, |B|-weighted mean."""
+    """Per snapshot: t, mean eps over all particles, over |B| > B_cut, |B|-weighted mean, and
+    the median and geometric mean over all particles (the distribution has a long tail where
+    |B| -> 0, so the mean sits well above the typical value)."""
     from gdsph_cli.io.snapshot import read_snapshot
-    out = {"t": [], "eps_all": [], "eps_field": [], "eps_Bweighted": [], "eps_max_field": []}
+    out = {"t": [], "eps_all": [], "eps_field": [], "eps_Bweighted": [], "eps_max_field": [],
+           "eps_median": [], "eps_geomean": []}
     for path in snapshots:
         s = read_snapshot(path)
         check_finite(s, path)
@@ -87,6 +90,9 @@ def eps_history(snapshots, B_cut: float | None = None) -> dict:
         out["eps_field"].append(float(e[sel].mean()) if sel.any() else None)
         out["eps_max_field"].append(float(e[sel].max()) if sel.any() else None)
         out["eps_Bweighted"].append(float(np.sum(e * Bm) / np.sum(Bm)) if Bm.sum() > 0 else None)
+        out["eps_median"].append(float(np.median(e)))
+        pos = e[e > 0]
+        out["eps_geomean"].append(float(np.exp(np.mean(np.log(pos)))) if pos.size else None)
     return out
 
 

@@ -27,10 +27,13 @@ KNOBS = [("cubic", 58), ("quintic", 114), ("wendland_c4", 114), ("wendland_c4", 
 
 def _alfven(cfg, res):
     from gdsph_cli import config
-    from gdsph_cli.analysis.alfven import alfven_l1
+    from gdsph_cli.analysis.alfven import alfven_fit, alfven_l1
     from gdsph_cli.io.snapshot import read_snapshot
     snap = read_snapshot(res.snapshots[-1])
-    return {"L1_Bperp": alfven_l1(snap, config.ic_params(cfg))}
+    params = config.ic_params(cfg)
+    fit = alfven_fit(snap, params)          # dispersion (speed) and dissipation (amplitude)
+    return {"L1_Bperp": alfven_l1(snap, params), "speed_error": fit["speed_error"],
+            "amplitude_ratio": fit["amplitude_ratio"]}
 
 
 def _brio_wu(cfg, res):
