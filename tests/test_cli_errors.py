@@ -334,3 +334,11 @@ def test_used_params_reproduces_the_run_config(tmp_path):
     if cks:
         ck = checkpoint.read_checkpoint(str(cks[-1]))
         assert C.config_from_dict(ck.cfg, str(cks[-1]), check_files=False) == want
+
+
+def test_restart_refuses_to_move_the_output(tmp_path):
+    """A restart continues (and truncates log.csv) in the checkpoint's directory, so an
+    output.dir override would be silently ignored: it is refused instead."""
+    (tmp_path / "ck.h5").write_bytes(b"")
+    r = gdsph("restart", "ck.h5", "--set", "output.dir=elsewhere", cwd=tmp_path)
+    assert_input_error(r, "--set output.dir=elsewhere: ", "checkpoint's directory")
