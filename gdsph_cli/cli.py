@@ -113,11 +113,7 @@ def restart_command(checkpoint: str, sets: tuple[str, ...], quiet: bool) -> None
     _require_file(checkpoint)
     from . import config as C
     for s in sets:                     # syntax now; keys are checked by the driver against the stored config
-        key, _ = C.parse_override(s)
-        if key == "output.dir":        # a restart continues (and truncates log.csv) in place
-            raise InputError(f"--set {s}: output.dir cannot be changed on restart; the run "
-                             f"continues in the checkpoint's directory (copy the checkpoint "
-                             f"into another directory to branch a run)")
+        C.parse_override(s)
 
     from . import driver
     sys.exit(driver.restart(checkpoint, list(sets), quiet=quiet))

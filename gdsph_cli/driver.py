@@ -404,6 +404,12 @@ def on_root(comm, fn):
 
 def restart(path: str, overrides=(), quiet: bool = False) -> int:
     from .io.checkpoint import read_checkpoint
+    for s in overrides:
+        # the run continues (and truncates log.csv) in the checkpoint's directory, below
+        if config_mod.parse_override(s)[0] == "output.dir":
+            raise InputError(f"--set {s}: output.dir cannot be changed on restart; the run "
+                             f"continues in the checkpoint's directory (copy the checkpoint "
+                             f"into another directory to branch a run)")
     comm = get_comm()
     ck = on_root(comm, lambda: read_checkpoint(path))
     ck_cfg, ck_state = comm.bcast((ck.cfg, ck.state) if comm.rank == 0 else None)

@@ -5,14 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 
-def alfven_l1(snap, params) -> float:
-    """Mean |B_perp - B_perp,exact| over the particles of a SnapshotData at its time, with
-    B_perp along e_perp = (-sin theta, cos theta, 0); `params` is the scene's AlfvenParams."""
-    from ..ics.alfven import alfven_exact
+def _b_perp(snap, params) -> np.ndarray:
+    """B along e_perp = (-sin theta, cos theta, 0), per particle."""
     theta = np.deg2rad(params.theta_deg)
     e_perp = np.array([-np.sin(theta), np.cos(theta), 0.0])
+    return np.asarray(snap.arrays["B"], dtype=np.float64) @ e_perp
+
+
+def alfven_l1(snap, params) -> float:
+    """Mean |B_perp - B_perp,exact| over the particles of a SnapshotData at its time;
+    `params` is the scene's AlfvenParams."""
+    from ..ics.alfven import alfven_exact
     bperp_exact, _ = alfven_exact(snap.arrays["pos"], snap.time, params)
-    return float(np.mean(np.abs(snap.arrays["B"] @ e_perp - bperp_exact)))
+    return float(np.mean(np.abs(_b_perp(snap, params) - bperp_exact)))
 
 
 def alfven_fit(snap, params) -> dict:
@@ -23,11 +28,9 @@ def alfven_fit(snap, params) -> dict:
     phase minus the fitted one, wrapped to (-pi, pi]; > 0: the wave is slow), the relative
     wave-speed error -lag / (2 pi v_A t / lambda) and the rms residual of the fit."""
     from ..ics.alfven import alfven_geometry, alfven_speed
-    theta = np.deg2rad(params.theta_deg)
-    e_perp = np.array([-np.sin(theta), np.cos(theta), 0.0])
     pos = np.asarray(snap.arrays["pos"], dtype=np.float64)
     phi = 2.0 * np.pi * (pos @ alfven_geometry(params).k_hat) / params.wavelength
-    b = np.asarray(snap.arrays["B"], dtype=np.float64) @ e_perp
+    b = _b_perp(snap, params)
     A = np.column_stack([np.sin(phi), np.cos(phi)])
     (a, c), *_ = np.linalg.lstsq(A, b, rcond=None)
     travelled = 2.0 * np.pi * alfven_speed(params) * snap.time / params.wavelength
