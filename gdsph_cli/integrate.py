@@ -2,11 +2,20 @@
 
 At the start of a step every particle is synchronised: vel = v^n, u = u^n, acc = a^n,
 udot = udot^n, and dt holds each particle's time-step limit from the last force pass.
-    opening kick   X^{n+1/2} = X^n + dt/2 Xdot^n           (X = v, u)
-    predictor      X_pred    = X^n + dt Xdot^n             (used by the force passes)
-    drift          r^{n+1}   = r^n + dt v^{n+1/2}
-    rates          Xdot^{n+1} from r^{n+1}, X_pred
+    opening kick   v^{n+1/2} = v^n + dt/2 a^n
+    drifted fields X = u, B: ideal rate I_0 = I(r^n, v^{n+1/2}) (sph/ideal.py), rest D^n
+                   X^{n+1/2} = X^n + dt/2 (I_0 + D^n),  X_pred = X^n + dt (I_0 + D^n)
+    other fields   X^{n+1/2} = X^n + dt/2 Xdot^n,  X_pred = X^n + dt Xdot^n  (X = psi/c_h)
+    drift          r^{n+1}   = r^n + dt v^{n+1/2},  h^{n+1} = h^n exp(dt div v^{n+1/2} / 3)
+    rates          a^{n+1}, D^{n+1} from r^{n+1}, v_pred, X_pred; I_1 = I(r^{n+1}, v^{n+1/2})
     closing kick   X^{n+1}   = X^{n+1/2} + dt/2 Xdot^{n+1};   X_pred = X^{n+1}
+Why u and B are not simply kicked with rates at the predicted velocity (GASOLINE's way):
+that is a predictor-corrector for the v-u and v-B couplings, and it amplifies oscillations
+by about (omega dt)^4/10 per step. An undamped lattice then grows noise exponentially; it
+destroyed the nx = 128 advection loop by t = 9 (docs/validation/advection_loop/README.md).
+With the trapezoid over the drift, both ends at v^{n+1/2}, u and B move like r: neutral.
+The same holds for h's drifted guess (kept wherever rho changes by less than the h
+tolerance): it takes div v^{n+1/2} at r^n (sph/ideal.py), not the predicted velocity's.
 The kicks act on the active set only; today every particle is active every step (one
 global dt, the minimum over particles). Block time-steps (physics.md 9.3) will put
 particles on power-of-two rungs and pass the active mask of the current sub-step; the
@@ -98,20 +107,39 @@ def global_dt(parts, dt_max=None) -> float:
 
 
 def kdk_step(solver, time: float, dt: float) -> float:
-    """Advance every particle by dt. Returns the new time."""
+    """Advance every particle by dt. Returns the new time.
+
+    v is kicked (KDK leapfrog, physics.md 9.1). u and B, whose ideal rates are linear in v
+    like dx/dt, move with the drift: their ideal rate is the trapezoid over the drift, both
+    ends with v^{n+1/2} (sph/ideal.py); only the dissipative rest (viscous and resistive
+    heating, diffusion, resistivity, cleaning) is kicked. The predicted u, B for the force
+    pass at t + dt use the old end of the trapezoid (position-like, no velocity predictor).
+    """
+    solver.ensure_neighbours()      # after a restart: lists and ghosts for sph/ideal.py
     p = solver.parts
     n = p.n_local
     evolve_u = solver.eos.evolves_u
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
     rates0 = _budget_rates(p, n)
-    kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
-    predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, evolve_u)
-    for x, xp, xd in _mhd_fields(p):
-        kick_field(p.arrays[x], p.arrays[xd], half, idx)
+    # kicked part of every rate (total minus the ideal part at v^{n-1/2}), before the old
+    # end of the trapezoid is recomputed
+    fields = _drifted_fields(p, evolve_u)
+    kicked = {x: p.arrays[xd][:n] - p.arrays[xi][:n] for x, _, xd, xi in fields}
+    kick(p.vel, p.u, p.acc, p.udot, half, idx, False)
+    predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, False)
+    solver.ideal_rates(idx)
+    for x, xp, xd, xi in fields:
+        rate = kicked[x] + p.arrays[xi][:n]
+        kick_field(p.arrays[x], rate, half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
-        kick_field(p.arrays[xp], p.arrays[xd], half, idx)
-    drift(p.pos, p.vel, p.h, p.divv, dt, n)
+        kick_field(p.arrays[xp], rate, half, idx)
+    for x, xp, xd in _mhd_fields(p):
+        if x != "B":
+            kick_field(p.arrays[x], p.arrays[xd], half, idx)
+            p.arrays[xp][:n] = p.arrays[x][:n]
+            kick_field(p.arrays[xp], p.arrays[xd], half, idx)
+    drift(p.pos, p.vel, p.h, p.divv_dr, dt, n)
     t_new = time + dt
     solver.compute_rates(t_new)
     p = solver.parts            # arrays may have been re-ordered / re-allocated
@@ -126,3 +154,11 @@ def kdk_step(solver, time: float, dt: float) -> float:
     for (_, attr, sign), r0, r1 in zip(_BUDGET, rates0, _budget_rates(p, n)):
         setattr(solver, attr, sign * half * (r0 + r1))
     return t_new
+
+
+def _drifted_fields(p, evolve_u):
+    """(value, predicted, total rate, ideal rate) of the fields that move with the drift."""
+    out = [("u", "upred", "udot", "udot_id")] if evolve_u else []
+    if p.has("B"):
+        out.append(("B", "Bpred", "dBdt", "dBdt_id"))
+    return out

@@ -47,6 +47,8 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("divv", 1, F8, "core", True, "velocity divergence (normalised gradient estimate)"),
     FieldSpec("acc", 3, F8, "core", False, "dv/dt"),
     FieldSpec("udot", 1, F8, "core", False, "du/dt"),
+    FieldSpec("udot_id", 1, F8, "core", False, "its p dV part, from the drift velocity (sph/ideal.py)"),
+    FieldSpec("divv_dr", 1, F8, "core", False, "div v^{n+1/2} at r^n: the drift of h (sph/ideal.py)"),
     FieldSpec("dt", 1, F8, "core", False, "particle time-step limit"),
     FieldSpec("vsig", 1, F8, "core", False, "maximum signal speed over neighbours"),
     # --- f_a correction, GDSPH only (physics.md 3.3) ------------------------
@@ -63,6 +65,7 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("B", 3, F8, "mhd", True, "magnetic field (half-step value during a KDK step)"),
     FieldSpec("Bpred", 3, F8, "mhd", True, "predicted magnetic field"),
     FieldSpec("dBdt", 3, F8, "mhd", False, "dB/dt: induction + resistivity + cleaning"),
+    FieldSpec("dBdt_id", 3, F8, "mhd", False, "its induction part, from the drift velocity"),
     FieldSpec("divB", 1, F8, "mhd", False, "div B, antisymmetric operator (physics.md 5.6)"),
     FieldSpec("J", 1, F8, "mhd", False, "|curl B| (current density, mu0 = 1)"),
     FieldSpec("divB_err", 1, F8, "mhd", False, "eps_divB = h |div B| / |B| (physics.md 10)"),

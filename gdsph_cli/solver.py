@@ -21,6 +21,7 @@ from .errors import SimulationError
 from .particles import Particles
 from .sph.density import density_pass, gradient_pass
 from .sph.forces import force_pass, pressure_factors
+from .sph.ideal import ideal_rates_pass
 from .sph.pairs import scratch_for
 
 _EMPTY1 = np.zeros(0)
@@ -92,6 +93,13 @@ class Solver:
         perm = neighbours.spatial_order(p.local("pos"))
         p.reorder(perm)
         self._build_ghosts_and_tree()
+
+    def ensure_neighbours(self):
+        """Lists and ghosts for the current positions, if there are none yet (a restart
+        restores the rates from the checkpoint, not the lists). Only re-orders particles
+        then, so it must run before a step takes any index of them."""
+        if self.nd is None:
+            self.prepare_neighbours()
 
     def _balance(self):
         """ORB when there is none yet, or when the work imbalance passes the threshold."""
@@ -210,12 +218,10 @@ class Solver:
         d = self.cfg.diffusion
         t = self.cfg.time
         nt = p.n_total
-        F, G, IR, X, iH, gn = (np.empty(nt) for _ in range(6))
-        Xm = np.empty(nt) if self.do_mhd else X
+        F, G, IR, X, Xm, iH, gn = self._pair_factors()
         B = p.Bpred if self.do_mhd else _EMPTY3
-        pressure_factors(self.tsph, p.P, p.rho, p.h, self.sigma, self.do_mhd, B,
-                         F, G, IR, X, Xm, iH, gn)
-        force_pass(self.kid, self.tsph, F, G, IR, X, Xm, iH, gn, p.pos, p.vpred, p.mass, p.h,
+        force_pass(self.kid, self.tsph, F, G, IR, X, Xm, iH, gn, p.pos, p.vpred, p.vel,
+                   p.mass, p.h,
                    p.rho, p.P, p.upred, self.vf, active,
                    nd.pstart, nd.parts, nd.cstart, nd.cand,
                    self.do_fa, self._arr("fa"),
@@ -228,14 +234,46 @@ class Solver:
                    p.acc, p.udot, p.dt, self._arr("dBdt", True), self._arr("dpsi_ch"),
                    self._arr("divB"), self._arr("J"), self._arr("divB_err"),
                    self._arr("a0", True), self._arr("dEclean"), self._arr("dEtens"),
-                   self.scratch.f, self.scratch.i)
+                   p.udot_id, self._arr("dBdt_id", True), self.scratch.f, self.scratch.i)
         if not self.eos.evolves_u:
             p.udot[:] = 0.0
+            p.udot_id[:] = 0.0
         n = p.n_local
         a2 = np.einsum("ij,ij->i", p.acc[:n], p.acc[:n])
         with np.errstate(divide="ignore"):
             dt_acc = t.eta_acc * np.sqrt(p.h[:n] / np.sqrt(a2))
         np.minimum(p.dt[:n], dt_acc, out=p.dt[:n])
+
+    def _pair_factors(self):
+        """Per-particle factors of the symmetric pair passes (sph/forces.pressure_factors)."""
+        p = self.parts
+        nt = p.n_total
+        F, G, IR, X, iH, gn = (np.empty(nt) for _ in range(6))
+        Xm = np.empty(nt) if self.do_mhd else X
+        B = p.Bpred if self.do_mhd else _EMPTY3
+        pressure_factors(self.tsph, p.P, p.rho, p.h, self.sigma, self.do_mhd, B,
+                         F, G, IR, X, Xm, iH, gn)
+        return F, G, IR, X, Xm, iH, gn
+
+    def ideal_rates(self, active_idx):
+        """du/dt (p dV), dB/dt (induction) and div v at the positions, densities, pressures
+        and fields of the last force pass, with the current velocity v^{n+1/2}
+        (sph/ideal.py): the first end of the trapezoid over the drift, and the drift of h.
+        Writes udot_id, dBdt_id, divv_dr."""
+        p = self.parts
+        evolve_u = self.eos.evolves_u
+        with self._timed("ideal"):
+            self.halo.refresh(p, ("vel",))
+            _, G, IR, X, _, iH, gn = self._pair_factors()
+            active = np.zeros(p.n_local, dtype=np.bool_)
+            active[active_idx] = True
+            nd = self.nd
+            ideal_rates_pass(self.kid, self.tsph, G, IR, X, iH, gn, p.pos, p.vel, p.mass,
+                             p.h, active, nd.pstart, nd.parts, nd.cstart, nd.cand,
+                             self.do_fa, self._arr("fa"), evolve_u, self.do_mhd,
+                             p.Bpred if self.do_mhd else _EMPTY3,
+                             p.udot_id, self._arr("dBdt_id", True), p.divv_dr,
+                             self.scratch.f, self.scratch.i)
 
     @contextmanager
     def _timed(self, name):

@@ -339,7 +339,7 @@ def main():
             json.dump(rows, f, indent=1)
 
 
-PASSES = ("neighbours", "density", "gradients", "forces")
+PASSES = ("neighbours", "density", "gradients", "forces", "ideal")
 
 
 def _header():

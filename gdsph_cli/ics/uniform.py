@@ -1,4 +1,5 @@
-"""Uniform periodic lattice (cubic or hcp) with constant rho, P and a bulk velocity.
+"""Uniform periodic lattice (cubic or hcp) with constant rho, P and a bulk velocity,
+plus optional random velocity noise (the time-integration stability test).
 
 For kernel / density tests and benchmarks. Equal masses m = rho V / N, so the mean density
 is exactly rho; the hcp row and layer counts are rounded to tile the box (small strain,
@@ -24,6 +25,9 @@ class UniformParams:
     rho: float = 1.0
     P: float = 1.0
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    v_noise: float = 0.0          # rms of a random velocity per component: seeds lattice modes
+    seed: int = 0                 # of that noise
+    B: tuple[float, float, float] = (0.0, 0.0, 0.0)   # uniform field (code units, mu0 = 1)
     gamma: float = 5.0 / 3.0
     neighbours: int = 200
 
@@ -43,11 +47,19 @@ class Uniform(Generator):
         for key in ("rho", "P", "neighbours"):
             check_positive(key, getattr(p, key))
         check_gamma(p.gamma)
+        check_positive("v_noise", p.v_noise, strict=False)
+        check_int("seed", p.seed, minimum=0)
 
         pos, lay = make_lattice(p.lattice, p.nx, box)
         mass = p.rho * float(np.prod(box)) / len(pos)
         meta = params_meta(self.name, p)
         meta.update(counts=list(lay.counts), strain=list(lay.strain), spacing=list(lay.spacing))
         vel = np.asarray(p.velocity, dtype=np.float64).reshape(3)
-        return assemble(pos, vel, mass, internal_energy(p.P, p.rho, p.gamma), p.rho, box=box,
-                        neighbours=p.neighbours, meta=meta)
+        if p.v_noise > 0.0:
+            vel = vel + p.v_noise * np.random.default_rng(p.seed).standard_normal((len(pos), 3))
+        ic = assemble(pos, vel, mass, internal_energy(p.P, p.rho, p.gamma), p.rho, box=box,
+                      neighbours=p.neighbours, meta=meta)
+        Bv = np.asarray(p.B, dtype=np.float64).reshape(3)
+        if np.any(Bv != 0.0):
+            ic.arrays["B"] = np.ascontiguousarray(np.broadcast_to(Bv, (len(pos), 3)))
+        return ic

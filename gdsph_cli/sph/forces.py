@@ -25,7 +25,6 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import dfu_over_u
 from .diffusion import kappa_shock, kappa_turb
 from ..mhd.cleaning import clean_dB_pair, clean_dpsi_pair, psi_decay
 from ..mhd.divergence import curlB_pair, divB_pair, eps_divB
@@ -33,7 +32,7 @@ from ..mhd.induction import induction_pair
 from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
-from .pairs import load_leaf, neighbour, select_pairs
+from .pairs import grad_wbar, load_leaf, neighbour, select_pairs
 from .viscosity import av_pi
 
 
@@ -69,7 +68,7 @@ def pressure_factors(tsph, P, rho, h, sigma, do_mhd, B, F, G, IR, X, Xm, iH, gn)
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u, vf, active,
+def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, P, u, vf, active,
                pstart, parts, cstart, cand,
                do_fa, fa,
                do_av, alpha_sw, alpha, alpha0, beta0,
@@ -77,7 +76,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                do_mhd, B, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
                courant, eta_diff,
                acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, dEtens,
-               scratch_f, scratch_i):
+               udot_id, dBdt_id, scratch_f, scratch_i):
     nleaf = pstart.shape[0] - 1
     fcour = 1.25 * courant   # GASOLINE dtFacCourant = 1.25 eta_C (physics.md 9.2)
     for il in prange(nleaf):
@@ -93,6 +92,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                 continue
             xa, ya, za = pos[a, 0], pos[a, 1], pos[a, 2]
             va0, va1, va2 = vel[a, 0], vel[a, 1], vel[a, 2]
+            wa0, wa1, wa2 = vdr[a, 0], vdr[a, 1], vdr[a, 2]
             ha = h[a]
             rhoa = rho[a]
             Fa, Ga, Xa, Xma, IRa = F[a], G[a], X[a], Xm[a], IR[a]
@@ -105,6 +105,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
             H2a = 4.0 * ha * ha
             ax = ay = az = 0.0
             du = 0.0
+            du_id = 0.0                 # the p dV part of du/dt, with the drift velocity
             vsmax = 2.0 * vfa       # largest Courant signal speed over the pairs (physics.md 9.2)
             kmax = 0.0
             # Every MHD variable is defined on every path, MHD on or off: a variable assigned
@@ -115,6 +116,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
             i0x = i0y = i0z = 0.0      # ideal (pressure + Lorentz) acceleration: a0
             tdiv = 0.0                  # (div B)^sym / rho for the tensile correction
             bx = by = bz = 0.0          # dB/dt
+            ibx = iby = ibz = 0.0       # its ideal (induction) part, with the drift velocity
             dps = 0.0                   # d(psi/c_h)/dt
             kbx = kby = kbz = 0.0       # the cleaning part of dB/dt
             dvb = 0.0                   # div B (antisymmetric)
@@ -131,23 +133,27 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
             for jj in range(m):
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
                 r = math.sqrt(r2)
-                ga = gna * dfu_over_u(kid, r * iHa)
-                gb = gn[b] * dfu_over_u(kid, r * iH[b])
-                if do_fa:
-                    Gk = 0.5 * (faa * ga + fa[b] * gb)     # grad Wbar = r_ab Gk (physics.md 3.3)
-                else:
-                    Gk = 0.5 * (ga + gb)
+                Gk = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], do_fa, faa,
+                               fa[b] if do_fa else 1.0)
                 mb = mass[b]
                 d0 = va0 - vel[b, 0]
                 d1 = va1 - vel[b, 1]
                 d2 = va2 - vel[b, 2]
                 vdotr = d0 * dx + d1 * dy + d2 * dz
+                # the ideal, velocity-linear rates (p dV work, induction) take the drift
+                # velocity: u and B then move with x, and the KDK step stays neutral for
+                # lattice oscillations (integrate.py)
+                e0 = wa0 - vdr[b, 0]
+                e1 = wa1 - vdr[b, 1]
+                e2 = wa2 - vdr[b, 2]
+                wdotr = e0 * dx + e1 * dy + e2 * dz
                 Gb = G[b]
                 fa_ab = Fa * Gb             # weight of a's term (physics.md 4)
                 fb_ab = F[b] * Ga           # weight of b's term
                 pa_f = Xa * Gb              # P_a f_a
                 fpair = Xma * Gb + Xm[b] * Ga
-                dua = pa_f * vdotr
+                dui = pa_f * wdotr
+                dua = dui
                 vfb = vf[b]
                 vs = 2.0 * max(vfa, vfb)
                 inv_rs = 0.0                # defined on every path (see the MHD note above)
@@ -172,6 +178,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                 ay -= mG * (fpair + fvisc) * dy
                 az -= mG * (fpair + fvisc) * dz
                 du += mG * dua
+                du_id += mG * dui
                 if do_turb or do_shock:
                     kap = 0.0
                     if do_turb:
@@ -186,6 +193,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                     BagW = Bax * gx + Bay * gy + Baz * gz
                     BbgW = Bbx * gx + Bby * gy + Bbz * gz
                     vgW = vdotr * Gk
+                    wgW = wdotr * Gk
                     wm = mb * (IRa if tsph else IR[b])     # antisymmetric weight (physics.md 4)
                     tx, ty, tz = tension_pair(mb, fa_ab, fb_ab, Bax, Bay, Baz, BagW,
                                               Bbx, Bby, Bbz, BbgW)
@@ -197,10 +205,10 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                     i0z += tz - mG * fpair * dz
                     if do_tensile:
                         tdiv += tensile_pair(mb, fa_ab, fb_ab, BagW, BbgW)
-                    ix, iy, iz = induction_pair(wm, d0, d1, d2, Bax, Bay, Baz, BagW, vgW)
-                    bx += ix
-                    by += iy
-                    bz += iz
+                    ix, iy, iz = induction_pair(wm, e0, e1, e2, Bax, Bay, Baz, BagW, wgW)
+                    ibx += ix
+                    iby += iy
+                    ibz += iz
                     dBx, dBy, dBz = Bax - Bbx, Bay - Bby, Baz - Bbz
                     dBgW = dBx * gx + dBy * gy + dBz * gz
                     dvb += divB_pair(wm, dBgW)
@@ -238,9 +246,12 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
                 a0[a, 0] = i0x
                 a0[a, 1] = i0y
                 a0[a, 2] = i0z
-                dBdt[a, 0] = bx
-                dBdt[a, 1] = by
-                dBdt[a, 2] = bz
+                dBdt[a, 0] = bx + ibx
+                dBdt[a, 1] = by + iby
+                dBdt[a, 2] = bz + ibz
+                dBdt_id[a, 0] = ibx
+                dBdt_id[a, 1] = iby
+                dBdt_id[a, 2] = ibz
                 divB[a] = dvb
                 J[a] = math.sqrt(cx * cx + cy * cy + cz * cz)
                 divB_err[a] = eps_divB(ha, dvb, Bax * Bax + Bay * Bay + Baz * Baz)
@@ -257,6 +268,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, mass, h, rho, P, u,
             acc[a, 1] = ay
             acc[a, 2] = az
             udot[a] = du
+            udot_id[a] = du_id
             dtc = fcour * ha / vsmax if vsmax > 0.0 else np.inf
             if kmax > 0.0:
                 t = 2.0 * eta_diff * ha * ha / (kmax * rhoa)

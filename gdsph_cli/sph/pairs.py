@@ -13,6 +13,8 @@ import numba
 import numpy as np
 from numba import njit
 
+from ..kernels import dfu_over_u
+
 
 class Scratch:
     """Per-thread buffers for `load_leaf` / `select_*` (allocated once per pass)."""
@@ -79,3 +81,14 @@ def neighbour(jj, sel, cand, c0, buf, xa, ya, za):
     """The jj-th selected neighbour: its index b, r_ab^2 and r_ab = r_a - r_b."""
     j = sel[jj]
     return cand[c0 + j], buf[4, j], xa - buf[0, j], ya - buf[1, j], za - buf[2, j]
+
+
+@njit(inline="always", cache=True, error_model="numpy")
+def grad_wbar(kid, r, iHa, iHb, gna, gnb, do_fa, faa, fab):
+    """Gk with grad_a Wbar_ab = r_ab Gk: the f_a-weighted kernel-gradient average of both
+    smoothing lengths (physics.md 3.3). The one pair gradient of every symmetric pass."""
+    ga = gna * dfu_over_u(kid, r * iHa)
+    gb = gnb * dfu_over_u(kid, r * iHb)
+    if do_fa:
+        return 0.5 * (faa * ga + fab * gb)
+    return 0.5 * (ga + gb)
