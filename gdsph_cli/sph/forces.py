@@ -32,6 +32,7 @@ from ..mhd.induction import induction_pair
 from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
+from .ideal import pdv_pair
 from .pairs import grad_wbar, load_leaf, neighbour, select_pairs
 from .viscosity import av_pi
 
@@ -150,9 +151,8 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                 Gb = G[b]
                 fa_ab = Fa * Gb             # weight of a's term (physics.md 4)
                 fb_ab = F[b] * Ga           # weight of b's term
-                pa_f = Xa * Gb              # P_a f_a
                 fpair = Xma * Gb + Xm[b] * Ga
-                dui = pa_f * wdotr
+                dui = pdv_pair(Xa, Gb, wdotr)
                 dua = dui
                 vfb = vf[b]
                 vs = 2.0 * max(vfa, vfb)

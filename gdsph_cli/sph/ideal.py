@@ -1,4 +1,4 @@
-"""The ideal, velocity-linear rates alone: p dV work du/dt and the induction dB/dt.
+"""The ideal, velocity-linear rates alone: p dV work du/dt, the induction dB/dt, div v.
 
 Why a pass of its own (integrate.py): in the KDK step, u and B are "position-like"; their
 ideal rates are linear in v, like dx/dt. Kicked with rates taken at the predicted velocity,
@@ -28,6 +28,12 @@ from numba import njit, prange
 
 from ..mhd.induction import induction_pair
 from .pairs import grad_wbar, load_leaf, neighbour, select_pairs
+
+
+@njit(inline="always", cache=True, error_model="numpy")
+def pdv_pair(Xa, Gb, wdotr):
+    """P_a f_a v_ab . r_ab: a's p dV work per unit m_b Gk (physics.md 4; f_a = F_a G_b, X = P F)."""
+    return Xa * Gb * wdotr
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -70,7 +76,7 @@ def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
                 wdotr = e0 * dx + e1 * dy + e2 * dz
                 dv -= mb * IR[b] * Gk * wdotr
                 if evolve_u:
-                    du += mb * Gk * Xa * G[b] * wdotr
+                    du += mb * Gk * pdv_pair(Xa, G[b], wdotr)
                 if do_mhd:
                     BagW = (Bax * dx + Bay * dy + Baz * dz) * Gk
                     wm = mb * (IRa if tsph else IR[b])
