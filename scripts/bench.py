@@ -211,6 +211,7 @@ def one_scene(args):
     s = Solver(cfg, p, box, periodic)
     s.compute_rates(t0)
     t = kdk_step(s, t0, global_dt(p))
+    sec0 = dict(s.stats.seconds)
     walls = []
     for _ in range(args.steps):
         w0 = time.perf_counter()
@@ -221,12 +222,14 @@ def one_scene(args):
     print(json.dumps({"scene": args.scene, "N": N, "kernel": args.kernel, "ngb": args.ngb,
                       "formulation": args.formulation, "threads": args.threads,
                       "nngb": float(p.local("nngb").mean()),
-                      "step_s": walls[len(walls) // 2]}))
+                      "step_s": walls[len(walls) // 2],
+                      "pass_s": {k: (v - sec0.get(k, 0.0)) / args.steps
+                                 for k, v in s.stats.seconds.items()}}))
 
 
 def scene_table(a):
-    print("| scene | N | kernel/N_ngb | threads | us per particle-step | ns per neighbour |\n"
-          "|---|---|---|---|---|---|")
+    print("| scene | N | kernel/N_ngb | form | threads | us per particle-step | ns per neighbour "
+          "| ns/ngb by pass (mean step) |\n|---|---|---|---|---|---|---|---|")
     for kern, ngb in CONFIGS[::-1]:
         for th in a.threads:
             cmd = [sys.executable, __file__, "--worker-scene", "--scene", a.scene, "--n",
@@ -237,8 +240,10 @@ def scene_table(a):
             r = json.loads(subprocess.run(cmd, check=True, capture_output=True,
                                           text=True).stdout.strip().splitlines()[-1])
             us = r["step_s"] / r["N"] * 1e6
-            print(f"| {a.scene} | {r['N']} | {kern}/{ngb} | {th} | {us:.2f} | "
-                  f"{us * 1e3 / r['nngb']:.1f} |", flush=True)
+            per = r["N"] * r["nngb"] * 1e-9
+            passes = ", ".join(f"{k} {v / per:.1f}" for k, v in r["pass_s"].items())
+            print(f"| {a.scene} | {r['N']} | {kern}/{ngb} | {a.formulation} | {th} | {us:.2f} | "
+                  f"{us * 1e3 / r['nngb']:.1f} | {passes} |", flush=True)
     print(f"\nmachine: {machine()}")
 
 
