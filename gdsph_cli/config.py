@@ -82,6 +82,10 @@ class MHDConfig:
     cleaning: bool = True               # constrained hyperbolic cleaning, physics.md 7
     clean_factor: float = 1.0           # f_clean
     sigma_c: float = 1.0
+    # a run whose mean eps_divB (log.csv divB_mean) exceeds this stops with the last good
+    # state written (brief: runaway divergence is a loud failure). Healthy runs of the
+    # paper's suite stay below 2e-2; null disables the check.
+    divB_error_limit: Optional[float] = 0.2
 
 
 @dataclass
@@ -210,6 +214,7 @@ RULES: dict[str, Range | Choice] = {
     "mhd.alpha_B": NONNEG,
     "mhd.clean_factor": POSITIVE,
     "mhd.sigma_c": NONNEG,
+    "mhd.divB_error_limit": POSITIVE,
     "time.t_end": POSITIVE,
     "time.max_steps": AT_LEAST_1,
     "time.courant": Range(0.0, 1.0, lo_open=True),

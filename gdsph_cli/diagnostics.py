@@ -68,6 +68,25 @@ def check_finite(parts, comm=None) -> None:
         raise SimulationError(msg)
 
 
+def check_divergence(parts, limit, comm=None) -> None:
+    """Raise SimulationError when the mean eps_divB = h |div B| / |B| over all particles (the
+    divB_mean of log.csv, paper eq. 29) exceeds `limit`: a field whose divergence error is a
+    sizeable fraction of |B| / h is no longer a magnetic field (the tensile correction then
+    acts on monopoles), so the run stops loudly rather than go on producing garbage."""
+    if limit is None or not parts.has("divB_err"):
+        return
+    n = parts.n_local
+    s = np.array([float(parts.divB_err[:n].sum()), float(n)])
+    if comm is not None and comm.size > 1:
+        s = comm.allreduce_sum(s)
+    mean = s[0] / max(s[1], 1.0)
+    if not mean <= limit:
+        raise SimulationError(
+            f"runaway divergence error: mean h|div B|/|B| = {mean:.3g} exceeds "
+            f"mhd.divB_error_limit = {limit:g} (raise it, or improve cleaning: "
+            f"mhd.clean_factor, time.courant)")
+
+
 def _check_local(parts) -> None:
     n = parts.n_local
     for name in EVOLVED:

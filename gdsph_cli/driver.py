@@ -17,7 +17,7 @@ import time as _time
 import numpy as np
 
 from . import config as config_mod
-from .diagnostics import check_finite, conserved
+from .diagnostics import check_divergence, check_finite, conserved
 from .errors import InputError, SimulationError
 from .integrate import global_dt, kdk_step
 from .parallel.comm import get_comm
@@ -279,6 +279,8 @@ class Run:
             try:
                 t_new = kdk_step(self.solver, s["time"], dt)
                 check_finite(self.parts, self.comm)
+                if cfg.mhd.enabled:
+                    check_divergence(self.parts, cfg.mhd.divB_error_limit, self.comm)
             except SimulationError as e:
                 self._fail(e, backup, backup_state)
                 raise

@@ -83,3 +83,47 @@ def test_signal_or_stop_file_checkpoints_and_stops(tmp_path, how):
     ck = read_checkpoint(str(cks[-1]))
     assert 0 < ck.state["time"] < 100.0
     assert ck.state["step"] >= 3
+
+
+def _monopole_run(tmp_path, monkeypatch, limit):
+    """A uniform hcp lattice with B_x = B0 (1 + sin(k x) / 2): div B = B0 k cos(k x) / 2, so
+    eps = h |div B| / |B| is known exactly, and nothing in the scheme can make it zero."""
+    orig = driver.load_initial_conditions
+
+    def with_monopoles(cfg):
+        arrays, box, periodic, t0 = orig(cfg)
+        k = 2.0 * np.pi / box[0]
+        arrays["B"][:, 0] = 1.0 + 0.5 * np.sin(k * arrays["pos"][:, 0])
+        return arrays, box, periodic, t0
+    monkeypatch.setattr(driver, "load_initial_conditions", with_monopoles)
+    out = tmp_path / f"mono{limit}"
+    d = {"ic": {"generator": "uniform", "nx": 24, "box": [1.0, 1.0, 0.25], "P": 1.0,
+                "B": [1.0, 0.0, 0.0], "neighbours": 58},
+         "sph": {"kernel": "cubic", "neighbours": 58}, "mhd": {"enabled": True,
+                                                             "divB_error_limit": limit},
+         "time": {"t_end": 1.0, "max_steps": 3}, "output": {"dir": str(out)}}
+    return out, config_mod.config_from_dict(d, "<monopoles>")
+
+
+def _expected_eps(h):
+    th = np.linspace(0.0, 2.0 * np.pi, 20001)[:-1]
+    return h * np.pi * np.mean(np.abs(np.cos(th)) / (1.0 + 0.5 * np.sin(th)))   # h k/2 <.>
+
+
+def test_runaway_divergence_stops_run_with_last_good_state(tmp_path, monkeypatch):
+    # the measured mean eps matches the exact divergence of the field (so the guard reads the
+    # right quantity); a limit below it stops the first step loudly, one above lets it run
+    out, cfg = _monopole_run(tmp_path, monkeypatch, 0.05)
+    with pytest.raises(SimulationError) as e:
+        driver.run(cfg, outdir=str(out), quiet=True)
+    msg = str(e.value)
+    assert "runaway divergence" in msg and "mhd.divB_error_limit" in msg and "\n" not in msg
+    assert "last good state at t = 0" in msg
+    mean = float(msg.split("= ")[1].split(" ")[0])
+    ck = read_checkpoint(str(sorted(out.glob("checkpoint_*.h5"))[-1]))
+    assert ck.state["step"] == 0
+    h = float(np.median(ck.arrays["h"]))
+    print("mean eps_divB", mean, "exact", _expected_eps(h))
+    assert mean == pytest.approx(_expected_eps(h), rel=0.05)
+    out2, cfg2 = _monopole_run(tmp_path, monkeypatch, 2.0 * mean)
+    assert driver.run(cfg2, outdir=str(out2), quiet=True) == 0
