@@ -82,9 +82,9 @@ class MHDConfig:
     cleaning: bool = True               # constrained hyperbolic cleaning, physics.md 7
     clean_factor: float = 1.0           # f_clean
     sigma_c: float = 1.0
-    # a run whose mean eps_divB (log.csv divB_mean) exceeds this stops with the last good
-    # state written (brief: runaway divergence is a loud failure). Healthy runs of the
-    # paper's suite stay below 2e-2; null disables the check.
+    # a run whose |B|-weighted mean eps_divB, sum h|div B| / sum |B|, exceeds this stops
+    # with the last good state written (runaway divergence is a loud failure). The paper's
+    # suite stays below 0.06 (a paired, tensile-unstable lattice reaches 0.2); null: off.
     divB_error_limit: Optional[float] = 0.2
 
 

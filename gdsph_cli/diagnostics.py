@@ -68,23 +68,28 @@ def check_finite(parts, comm=None) -> None:
         raise SimulationError(msg)
 
 
-def check_divergence(parts, limit, comm=None) -> None:
-    """Raise SimulationError when the mean eps_divB = h |div B| / |B| over all particles (the
-    divB_mean of log.csv, paper eq. 29) exceeds `limit`: a field whose divergence error is a
-    sizeable fraction of |B| / h is no longer a magnetic field (the tensile correction then
-    acts on monopoles), so the run stops loudly rather than go on producing garbage."""
-    if limit is None or not parts.has("divB_err"):
-        return
+def check_divergence(parts, limit, comm=None) -> float:
+    """Raise SimulationError when the |B|-weighted mean divergence error
+        <eps_divB>_B = sum_a h_a |div B|_a / sum_a |B_a|
+    exceeds `limit`: a field whose divergence error is a sizeable fraction of |B| / h is no
+    longer a magnetic field (the tensile correction then acts on monopoles), so the run stops
+    loudly rather than go on producing garbage. Weighted by |B| because the plain mean of
+    h |div B| / |B| (log.csv divB_mean, the paper's eq. 29) diverges wherever a particle
+    holds a vanishing field, as outside the advection loop, and says nothing there.
+    Returns the value."""
+    if limit is None or not parts.has("divB"):
+        return 0.0
     n = parts.n_local
-    s = np.array([float(parts.divB_err[:n].sum()), float(n)])
+    absB = np.sqrt(np.einsum("ij,ij->i", parts.B[:n], parts.B[:n]))
+    s = np.array([float(np.dot(parts.h[:n], np.abs(parts.divB[:n]))), float(absB.sum())])
     if comm is not None and comm.size > 1:
         s = comm.allreduce_sum(s)
-    mean = s[0] / max(s[1], 1.0)
-    if not mean <= limit:
+    value = s[0] / s[1] if s[1] > 0.0 else 0.0
+    if not value <= limit:
         raise SimulationError(
-            f"runaway divergence error: mean h|div B|/|B| = {mean:.3g} exceeds "
-            f"mhd.divB_error_limit = {limit:g} (raise it, or improve cleaning: "
-            f"mhd.clean_factor, time.courant)")
+            f"runaway divergence error: |B|-weighted mean h|div B|/|B| = {value:.3g} exceeds "
+            f"mhd.divB_error_limit = {limit:g} (raise it, or clean harder: mhd.clean_factor)")
+    return value
 
 
 def _check_local(parts) -> None:

@@ -106,12 +106,12 @@ def _monopole_run(tmp_path, monkeypatch, limit):
 
 
 def _expected_eps(h):
-    th = np.linspace(0.0, 2.0 * np.pi, 20001)[:-1]
-    return h * np.pi * np.mean(np.abs(np.cos(th)) / (1.0 + 0.5 * np.sin(th)))   # h k/2 <.>
+    """sum h |div B| / sum |B| = h (k/2) <|cos|> / <1 + sin/2> = h (k/2)(2/pi) = 2 h (L = 1)."""
+    return 2.0 * h
 
 
 def test_runaway_divergence_stops_run_with_last_good_state(tmp_path, monkeypatch):
-    # the measured mean eps matches the exact divergence of the field (so the guard reads the
+    # the guard's |B|-weighted eps matches the exact divergence of the field (so it reads the
     # right quantity); a limit below it stops the first step loudly, one above lets it run
     out, cfg = _monopole_run(tmp_path, monkeypatch, 0.05)
     with pytest.raises(SimulationError) as e:
@@ -123,7 +123,7 @@ def test_runaway_divergence_stops_run_with_last_good_state(tmp_path, monkeypatch
     ck = read_checkpoint(str(sorted(out.glob("checkpoint_*.h5"))[-1]))
     assert ck.state["step"] == 0
     h = float(np.median(ck.arrays["h"]))
-    print("mean eps_divB", mean, "exact", _expected_eps(h))
+    print("|B|-weighted eps_divB", mean, "exact", _expected_eps(h))
     assert mean == pytest.approx(_expected_eps(h), rel=0.05)
     out2, cfg2 = _monopole_run(tmp_path, monkeypatch, 2.0 * mean)
     assert driver.run(cfg2, outdir=str(out2), quiet=True) == 0

@@ -75,6 +75,10 @@ def min_separation_over_h(pos: np.ndarray, h: np.ndarray, box, chunk: int = 512)
     return best
 
 
+# the divergence guard off: the study measures how far the unstable runs go (pairing)
+_GUARD = {"divB_error_limit": None}
+
+
 def analyse(outdir: Path, failed: str | None) -> dict:
     """Diagnostics of a finished (or failed) run from its snapshots and log.csv."""
     from gdsph_cli.io.log import read_log
@@ -134,7 +138,7 @@ def uniform_case(beta: float, tensile: bool, rundir: Path, nx: int, t_end: float
     ic = outdir / "ic.h5"
     dx = uniform_field_ic(ic, beta, nx, jitter)
     d = {"ic": {"file": str(ic)}, "eos": {"gamma": GAMMA},
-         "mhd": {"enabled": True, "tensile_correction": tensile},
+         "mhd": {"enabled": True, "tensile_correction": tensile, **_GUARD},
          "time": {"t_end": t_end}, "output": {"snapshot_dt": t_end / n_snap}}
     row = run(d, outdir)
     row.update(case="uniform", beta=beta, tensile_correction=tensile, nx=nx, t_end=t_end, dx=dx)
@@ -145,7 +149,8 @@ def blast_case(tensile: bool, rundir: Path, nx: int, t_end: float, beta_out: flo
                n_snap: int = 4) -> dict:
     outdir = rundir / f"blast_beta{beta_out:g}_{'corr' if tensile else 'nocorr'}"
     d = {"ic": {"generator": "mhd-blast", "nx": nx, "beta_out": beta_out},
-         "eos": {"gamma": GAMMA}, "mhd": {"enabled": True, "tensile_correction": tensile},
+         "eos": {"gamma": GAMMA},
+         "mhd": {"enabled": True, "tensile_correction": tensile, **_GUARD},
          "time": {"t_end": t_end}, "output": {"snapshot_dt": t_end / n_snap}}
     row = run(d, outdir)
     row.update(case="mhd-blast", beta=beta_out, tensile_correction=tensile, nx=nx, t_end=t_end)
