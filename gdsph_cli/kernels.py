@@ -171,3 +171,14 @@ def W_dWdh(kid, sigma, r, h):
 
 def kernel_sigma(kid: int) -> float:
     return float(_SIGMA[kid])
+
+
+def fourier_transform(kid: int, k: float, h: float, n: int = 4001) -> float:
+    """W~(k) = 4 pi int_0^2h W(r) sin(kr)/(kr) r^2 dr, the 3D Fourier transform (W~(0) = 1).
+    In the continuum limit an SPH gradient of a plane wave exp(i k.x) is i k W~(k): the
+    smoothed gradient. It sets the dispersion of waves (analysis/alfven.py)."""
+    u = (np.arange(n) + 0.5) / n                  # midpoint rule on u = r / 2h in (0, 1)
+    fu = np.array([f_u(kid, x) for x in u])
+    kr = k * 2.0 * h * u
+    # W r^2 dr = sigma f(u) u^2 du for W = sigma / H^3 f(u), r = H u
+    return float(4.0 * math.pi * _SIGMA[kid] * np.sum(fu * np.sinc(kr / math.pi) * u * u) / n)

@@ -38,3 +38,16 @@ def alfven_fit(snap, params) -> dict:
     return {"amplitude_ratio": float(np.hypot(a, c) / params.amplitude), "phase_lag": lag,
             "speed_error": -lag / travelled if travelled > 0 else 0.0,
             "residual_rms": float(np.sqrt(np.mean((b - A @ np.array([a, c])) ** 2)))}
+
+
+def kernel_speed_error(kernel: str, h: float, wavelength: float) -> float:
+    """The wave-speed error that kernel smoothing alone gives: v / v_A - 1 = W~(k h) - 1.
+
+    In the continuum limit every SPH first derivative of a plane wave is the kernel-smoothed
+    one, i k W~(k) (kernels.fourier_transform). The induction equation (dB/dt from grad v)
+    and the tension force (div(B B) / rho) each carry one such factor, so
+    omega^2 = k^2 v_A^2 W~(k)^2 and the wave travels at W~(k) v_A: slow, with an error
+    (k h)^2 at long wavelengths (second order) and independent of the time step."""
+    from .. import kernels
+    k = 2.0 * np.pi / wavelength
+    return kernels.fourier_transform(kernels.kernel_id(kernel), k, h) - 1.0
