@@ -84,8 +84,8 @@ class MHDConfig:
     sigma_c: float = 1.0
     # a run whose |B|-weighted mean eps_divB, sum h|div B| / sum |B|, exceeds this stops
     # with the last good state written (runaway divergence is a loud failure). The paper's
-    # suite stays below 0.06 (a paired, tensile-unstable lattice reaches 0.2); null: off.
-    divB_error_limit: Optional[float] = 0.2
+    # suite stays below 0.03 (a paired, tensile-unstable lattice reaches 0.1); null: off.
+    divB_error_limit: Optional[float] = 0.1
 
 
 @dataclass

@@ -50,7 +50,7 @@ mhd:
   cleaning: true
   clean_factor: 1.0
   sigma_c: 1.0
-  divB_error_limit: 0.2   # stop (last good state written) if sum h|div B| / sum |B| exceeds this
+  divB_error_limit: 0.1   # stop (last good state written) if sum h|div B| / sum |B| exceeds this
 time:
   t_end: 0.2
   max_steps: null
