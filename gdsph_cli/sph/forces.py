@@ -33,7 +33,7 @@ from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
 from .ideal import pdv_pair
-from .pairs import grad_wbar, load_leaf, neighbour, select_pairs
+from .pairs import antisym_weight, grad_wbar, load_leaf, neighbour, select_pairs
 from .viscosity import av_pi
 
 
@@ -194,7 +194,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                     BbgW = Bbx * gx + Bby * gy + Bbz * gz
                     vgW = vdotr * Gk
                     wgW = wdotr * Gk
-                    wm = mb * (IRa if tsph else IR[b])     # antisymmetric weight (physics.md 4)
+                    wm = antisym_weight(tsph, mb, IRa, IR[b])
                     tx, ty, tz = tension_pair(mb, fa_ab, fb_ab, Bax, Bay, Baz, BagW,
                                               Bbx, Bby, Bbz, BbgW)
                     ax += tx

@@ -27,7 +27,7 @@ import numba
 from numba import njit, prange
 
 from ..mhd.induction import induction_pair
-from .pairs import grad_wbar, load_leaf, neighbour, select_pairs
+from .pairs import antisym_weight, grad_wbar, load_leaf, neighbour, select_pairs
 
 
 @njit(inline="always", cache=True, error_model="numpy")
@@ -79,7 +79,7 @@ def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
                     du += mb * Gk * pdv_pair(Xa, G[b], wdotr)
                 if do_mhd:
                     BagW = (Bax * dx + Bay * dy + Baz * dz) * Gk
-                    wm = mb * (IRa if tsph else IR[b])
+                    wm = antisym_weight(tsph, mb, IRa, IR[b])
                     ix, iy, iz = induction_pair(wm, e0, e1, e2, Bax, Bay, Baz, BagW,
                                                 wdotr * Gk)
                     bx += ix

@@ -92,3 +92,10 @@ def grad_wbar(kid, r, iHa, iHb, gna, gnb, do_fa, faa, fab):
     if do_fa:
         return 0.5 * (faa * ga + fab * gb)
     return 0.5 * (ga + gb)
+
+
+@njit(inline="always", cache=True, error_model="numpy")
+def antisym_weight(tsph, mb, IRa, IRb):
+    """m_b phi_b / (phi_a rho_b) of the antisymmetric operators (physics.md 4): m_b / rho_a
+    for TSPH (phi = rho), m_b / rho_b for GDSPH (phi = 1). The one place of that switch."""
+    return mb * (IRa if tsph else IRb)
