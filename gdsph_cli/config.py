@@ -79,6 +79,9 @@ class MHDConfig:
     tensile_correction: bool = True     # Borve et al. with the beta ramp, physics.md 5.3
     resistivity: bool = True            # artificial resistivity, physics.md 6
     alpha_B: float = 0.5
+    # weight of the compression term -B div v in dB/dt: "antisymmetric" as in the paper
+    # (eq. 12), or "energy_conserving" (GDSPH only differs; mhd/induction.py)
+    induction: str = "antisymmetric"
     cleaning: bool = True               # constrained hyperbolic cleaning, physics.md 7
     clean_factor: float = 1.0           # f_clean
     sigma_c: float = 1.0
@@ -212,6 +215,7 @@ RULES: dict[str, Range | Choice] = {
     "viscosity.decay_l": POSITIVE,
     "diffusion.C": NONNEG,
     "mhd.alpha_B": NONNEG,
+    "mhd.induction": Choice(("antisymmetric", "energy_conserving")),
     "mhd.clean_factor": POSITIVE,
     "mhd.sigma_c": NONNEG,
     "mhd.divB_error_limit": POSITIVE,

@@ -62,6 +62,7 @@ class Solver:
         mhd = getattr(cfg, "mhd", None)
         self.do_tensile = self.do_mhd and bool(mhd.tensile_correction)
         self.do_ar = self.do_mhd and bool(mhd.resistivity)
+        self.ec_ind = self.do_mhd and mhd.induction == "energy_conserving"
         self.alpha_B = float(mhd.alpha_B) if self.do_mhd else 0.0
         self.f_clean = float(mhd.clean_factor) if self.do_mhd else 0.0
         self.sigma_c = float(mhd.sigma_c) if self.do_mhd else 0.0
@@ -227,7 +228,7 @@ class Solver:
                    self.do_fa, self._arr("fa"),
                    self.do_av, self.do_switch, self._arr("alpha"), v.alpha, v.beta,
                    self.do_turb, d.C, self._arr("Dturb"), self.do_shock,
-                   self.do_mhd, B, self.do_tensile, self.do_ar, self.alpha_B,
+                   self.do_mhd, B, self.ec_ind, self.do_tensile, self.do_ar, self.alpha_B,
                    self.do_clean, self._arr("psi"), self._arr("psi_ch_pred"), self.ch,
                    self.sigma_c,
                    t.courant, t.eta_diff,
@@ -271,7 +272,7 @@ class Solver:
             ideal_rates_pass(self.kid, self.tsph, G, IR, X, iH, gn, p.pos, p.vel, p.mass,
                              p.h, active, nd.pstart, nd.parts, nd.cstart, nd.cand,
                              self.do_fa, self._arr("fa"), evolve_u, self.do_mhd,
-                             p.Bpred if self.do_mhd else _EMPTY3,
+                             p.Bpred if self.do_mhd else _EMPTY3, self.ec_ind,
                              p.udot_id, self._arr("dBdt_id", True), p.divv_dr,
                              self.scratch.f, self.scratch.i)
 

@@ -44,6 +44,7 @@ mhd:
   tensile_correction: true
   resistivity: true
   alpha_B: 0.5      # paper Sect. 3 default
+  induction: antisymmetric   # the paper's dB/dt weights; energy_conserving: mhd/induction.py
   cleaning: true
   clean_factor: 1.0
   sigma_c: 1.0

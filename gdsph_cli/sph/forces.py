@@ -28,7 +28,7 @@ from numba import njit, prange
 from .diffusion import kappa_shock, kappa_turb
 from ..mhd.cleaning import clean_dB_pair, clean_dpsi_pair, psi_decay
 from ..mhd.divergence import curlB_pair, divB_pair, eps_divB
-from ..mhd.induction import induction_pair
+from ..mhd.induction import compression_rate, induction_pair
 from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
@@ -74,7 +74,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                do_fa, fa,
                do_av, alpha_sw, alpha, alpha0, beta0,
                do_turb, C_turb, Dturb, do_shock,
-               do_mhd, B, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
+               do_mhd, B, ec_ind, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
                courant, eta_diff,
                acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, dEtens,
                udot_id, dBdt_id, scratch_f, scratch_i):
@@ -205,7 +205,11 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                     i0z += tz - mG * fpair * dz
                     if do_tensile:
                         tdiv += tensile_pair(mb, fa_ab, fb_ab, BagW, BbgW)
-                    ix, iy, iz = induction_pair(wm, e0, e1, e2, Bax, Bay, Baz, BagW, wgW)
+                    Gk0 = Gk
+                    if ec_ind and do_fa:
+                        Gk0 = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], False, 1.0, 1.0)
+                    cvg = compression_rate(ec_ind, wm, mb, IRa, wgW, wdotr * Gk0)
+                    ix, iy, iz = induction_pair(wm, cvg, e0, e1, e2, Bax, Bay, Baz, BagW)
                     ibx += ix
                     iby += iy
                     ibz += iz

@@ -26,7 +26,7 @@ import math
 import numba
 from numba import njit, prange
 
-from ..mhd.induction import induction_pair
+from ..mhd.induction import compression_rate, induction_pair
 from .pairs import antisym_weight, grad_wbar, load_leaf, neighbour, select_pairs
 
 
@@ -38,7 +38,7 @@ def pdv_pair(Xa, Gb, wdotr):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
-                     pstart, parts, cstart, cand, do_fa, fa, evolve_u, do_mhd, B,
+                     pstart, parts, cstart, cand, do_fa, fa, evolve_u, do_mhd, B, ec_ind,
                      udot_id, dBdt_id, divv_dr, scratch_f, scratch_i):
     nleaf = pstart.shape[0] - 1
     for il in prange(nleaf):
@@ -80,8 +80,11 @@ def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
                 if do_mhd:
                     BagW = (Bax * dx + Bay * dy + Baz * dz) * Gk
                     wm = antisym_weight(tsph, mb, IRa, IR[b])
-                    ix, iy, iz = induction_pair(wm, e0, e1, e2, Bax, Bay, Baz, BagW,
-                                                wdotr * Gk)
+                    Gk0 = Gk
+                    if ec_ind and do_fa:
+                        Gk0 = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], False, 1.0, 1.0)
+                    cvg = compression_rate(ec_ind, wm, mb, IRa, wdotr * Gk, wdotr * Gk0)
+                    ix, iy, iz = induction_pair(wm, cvg, e0, e1, e2, Bax, Bay, Baz, BagW)
                     bx += ix
                     by += iy
                     bz += iz

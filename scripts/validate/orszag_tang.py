@@ -28,13 +28,14 @@ FORMULATIONS = ("gdsph", "tsph")
 EPS_BAR = 10.0 ** -2.5           # issue: mean eps_divB at or below 10^-2.5
 
 
-def run_ot(nx, t_end, formulation, rundir: Path, max_steps=None, reuse=False) -> dict:
+def run_ot(nx, t_end, formulation, rundir: Path, max_steps=None, reuse=False, extra=()) -> dict:
     o = [f"ic.nx={nx}", f"sph.formulation={formulation}", f"time.t_end={t_end}",
-         "output.snapshot_dt=0.1"]
+         "output.snapshot_dt=0.1", *extra]
     if max_steps:
         o.append(f"time.max_steps={max_steps}")
     cfg = scene_config("orszag-tang", o)
     tag = f"ot_{formulation}_nx{nx}" + (f"_steps{max_steps}" if max_steps else "")
+    tag += "".join("_" + e.split(".")[-1].replace("=", "-") for e in extra)
     res = run_case(cfg, tag, rundir / tag, reuse=reuse)
     log = log_columns(res.outdir)
     emag = log["E_mag"] / log["E_mag"][0]
@@ -66,11 +67,13 @@ def main(argv=None):
     ap.add_argument("--rundir", type=Path, default=Path("out/validate"))
     ap.add_argument("--docs", type=Path, default=DOCS / "orszag_tang")
     ap.add_argument("--reuse", action="store_true", help="analyse finished runs in --rundir again")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="extra parameter override, e.g. mhd.induction=energy_conserving")
     a = ap.parse_args(argv)
 
     runs = {}
     for f in a.formulations.split(","):
-        r = run_ot(a.nx, a.t_end, f, a.rundir, a.max_steps, a.reuse)
+        r = run_ot(a.nx, a.t_end, f, a.rundir, a.max_steps, a.reuse, a.set)
         runs[f] = r
         b = r["bookkeeping"]
         print(f"{f:5s} nx={a.nx} N={r['n_particles']} steps={r['steps']} t={r['t_end']:.3g} "
