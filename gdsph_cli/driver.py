@@ -25,6 +25,9 @@ from .particles import Particles
 from .solver import Solver
 
 LOG_NAME = "log.csv"
+# steps between spatial sorts of the particles: the sort and permutation of every array were
+# a fifth of the serial neighbour stage, and locality barely changes in a few steps
+SORT_EVERY = 8
 
 
 # ---------------------------------------------------------------------------
@@ -277,7 +280,7 @@ class Run:
             backup_state = dict(s)
             wall0 = _time.time()
             try:
-                t_new = kdk_step(self.solver, s["time"], dt)
+                t_new = kdk_step(self.solver, s["time"], dt, sort=s["step"] % SORT_EVERY == 0)
                 check_finite(self.parts, self.comm)
                 if cfg.mhd.enabled:
                     check_divergence(self.parts, cfg.mhd.divB_error_limit, self.comm)

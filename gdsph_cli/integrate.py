@@ -106,8 +106,9 @@ def global_dt(parts, dt_max=None) -> float:
     return dt
 
 
-def kdk_step(solver, time: float, dt: float) -> float:
-    """Advance every particle by dt. Returns the new time.
+def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
+    """Advance every particle by dt. Returns the new time. `sort`: re-sort the particles
+    spatially in this step (Solver.prepare_neighbours).
 
     v is kicked (KDK leapfrog, physics.md 9.1). u and B, whose ideal rates are linear in v
     like dx/dt, move with the drift: their ideal rate is the trapezoid over the drift, both
@@ -141,7 +142,7 @@ def kdk_step(solver, time: float, dt: float) -> float:
             kick_field(p.arrays[xp], p.arrays[xd], half, idx)
     drift(p.pos, p.vel, p.h, p.divv_dr, dt, n)
     t_new = time + dt
-    solver.compute_rates(t_new)
+    solver.compute_rates(t_new, sort=sort)
     p = solver.parts            # arrays may have been re-ordered / re-allocated
     idx = np.arange(p.n_local, dtype=np.int64)
     kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)

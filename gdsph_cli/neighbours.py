@@ -38,18 +38,38 @@ def _spread3(x):
 
 
 @njit(cache=True, error_model="numpy")
+def bounds(pos):
+    """Per-axis minimum and maximum of pos (N, 3), one pass (numpy's axis-0 reductions
+    were 10 % of the neighbour stage)."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for i in range(pos.shape[0]):
+        for d in range(3):
+            x = pos[i, d]
+            lo[d] = min(lo[d], x)
+            hi[d] = max(hi[d], x)
+    return lo, hi
+
+
+def _cube(pos):
+    """Corner and side of a cube holding every position."""
+    lo, hi = bounds(pos)
+    extent = float((hi - lo).max()) * (1.0 + 1e-9) + 1e-300
+    return lo, extent
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
 def morton_keys(pos, lo, extent):
     """63-bit Morton keys of positions in the cube [lo, lo + extent)^3."""
     n = pos.shape[0]
     keys = np.empty(n, dtype=np.int64)
     scale = float(1 << _MAXLEVEL) / extent
     top = (1 << _MAXLEVEL) - 1
-    for i in range(n):
-        c = np.empty(3, dtype=np.int64)
-        for d in range(3):
-            v = int((pos[i, d] - lo[d]) * scale)
-            c[d] = min(max(v, 0), top)
-        keys[i] = _spread3(c[0]) | (_spread3(c[1]) << 1) | (_spread3(c[2]) << 2)
+    for i in prange(n):
+        cx = min(max(int((pos[i, 0] - lo[0]) * scale), 0), top)
+        cy = min(max(int((pos[i, 1] - lo[1]) * scale), 0), top)
+        cz = min(max(int((pos[i, 2] - lo[2]) * scale), 0), top)
+        keys[i] = _spread3(cx) | (_spread3(cy) << 1) | (_spread3(cz) << 2)
     return keys
 
 
@@ -319,8 +339,7 @@ class NeighbourData:
 def build(pos: np.ndarray, h: np.ndarray, n_local: int, leaf_size: int = 8,
           skin: float = 0.1, group_size: int = 32) -> NeighbourData:
     """Build the tree over all (local + ghost) particles and the candidate lists."""
-    lo = pos.min(axis=0)
-    extent = float((pos.max(axis=0) - lo).max()) * (1.0 + 1e-9) + 1e-300
+    lo, extent = _cube(pos)
     keys = morton_keys(pos, lo, extent)
     order = np.argsort(keys, kind="stable")
     skeys = keys[order]
@@ -335,6 +354,5 @@ def build(pos: np.ndarray, h: np.ndarray, n_local: int, leaf_size: int = 8,
 
 def spatial_order(pos: np.ndarray) -> np.ndarray:
     """Permutation that sorts particles along the Morton curve (for contiguous reads)."""
-    lo = pos.min(axis=0)
-    extent = float((pos.max(axis=0) - lo).max()) * (1.0 + 1e-9) + 1e-300
+    lo, extent = _cube(pos)
     return np.argsort(morton_keys(pos, lo, extent), kind="stable")

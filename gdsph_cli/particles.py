@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, prange
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,58 @@ FIELDS: tuple[FieldSpec, ...] = (
 FIELD_BY_NAME = {f.name: f for f in FIELDS}
 
 
+# Row copies of the ghost exchange and the spatial sort, threaded: with numpy fancy indexing
+# they were a third of the (serial) neighbour stage (scripts/bench.py --scene). Every field is
+# 8 bytes wide, so each is handled as an (N, ncomp) float64 view and copied bit-exactly.
+@njit(parallel=True, cache=True)
+def _gather_rows(src, idx, out, j0):
+    """out[i, j0:j0+c] = src[idx[i], :]"""
+    c = src.shape[1]
+    for i in prange(idx.shape[0]):
+        s = idx[i]
+        for k in range(c):
+            out[i, j0 + k] = src[s, k]
+
+
+@njit(parallel=True, cache=True)
+def _scatter_rows(rows, j0, dst, start):
+    """dst[start + i, :] = rows[i, j0:j0+c]"""
+    c = dst.shape[1]
+    for i in prange(rows.shape[0]):
+        for k in range(c):
+            dst[start + i, k] = rows[i, j0 + k]
+
+
+@njit(parallel=True, cache=True)
+def _permute_rows(a, perm, tmp):
+    """a[:n] = a[perm] through the scratch tmp (n, c)."""
+    n = perm.shape[0]
+    c = a.shape[1]
+    for i in prange(n):
+        s = perm[i]
+        for k in range(c):
+            tmp[i, k] = a[s, k]
+    for i in prange(n):
+        for k in range(c):
+            a[i, k] = tmp[i, k]
+
+
+def _rows(a: np.ndarray) -> np.ndarray:
+    """(N, ncomp) float64 view of an 8-byte field array."""
+    v = a.view(np.float64) if a.dtype != np.float64 else a
+    return v.reshape(a.shape[0], -1)
+
+
+def _leading_view(a: np.ndarray, n_rows: int) -> np.ndarray | None:
+    """a's owning buffer cut to n_rows, if a is a leading slice of a buffer that long."""
+    b = a.base
+    if (isinstance(b, np.ndarray) and b.dtype == a.dtype and b.shape[1:] == a.shape[1:]
+            and b.flags.c_contiguous and b.shape[0] >= n_rows
+            and b.ctypes.data == a.ctypes.data):
+        return b[:n_rows]
+    return None
+
+
 class Particles:
     """Named arrays for local + ghost particles.
 
@@ -118,16 +171,23 @@ class Particles:
 
     # -- ghosts -------------------------------------------------------------
     def resize_ghosts(self, n_ghost: int) -> None:
-        """Make room for n_ghost ghosts (contents undefined until filled)."""
+        """Make room for n_ghost ghosts (contents undefined until filled).
+
+        Arrays are leading views of buffers with some headroom, so a ghost region about the
+        size of the last one costs no allocation and no copy of the local part."""
         n = self.n_local
         self.n_ghost = int(n_ghost)
+        need = n + self.n_ghost
         for f in self.specs:
             a = self.arrays[f.name]
-            shape = (n + self.n_ghost,) + a.shape[1:]
-            if a.shape[0] != shape[0]:
-                b = np.empty(shape, dtype=a.dtype)
-                b[:n] = a[:n]
-                self.arrays[f.name] = b
+            if a.shape[0] == need:
+                continue
+            v = _leading_view(a, need)
+            if v is None:
+                buf = np.empty((int(need * 1.15) + 16,) + a.shape[1:], dtype=a.dtype)
+                buf[:n] = a[:n]
+                v = buf[:need]
+            self.arrays[f.name] = v
 
     # -- packing rows for MPI (all fields as raw 8-byte words, bit-exact) ---------
     def columns(self, names=None) -> list[tuple[str, int]]:
@@ -137,25 +197,21 @@ class Particles:
     def pack(self, idx: np.ndarray, names=None) -> np.ndarray:
         cols = self.columns(names)
         width = sum(c for _, c in cols)
+        idx = np.ascontiguousarray(idx, dtype=np.int64)
         out = np.empty((len(idx), width), dtype=np.float64)
         j = 0
         for name, c in cols:
-            a = self.arrays[name]
-            v = a.view(np.float64) if a.dtype != np.float64 else a
-            out[:, j:j + c] = v[idx].reshape(len(idx), c)
+            _gather_rows(_rows(self.arrays[name]), idx, out, j)
             j += c
         return out
 
     def unpack(self, rows: np.ndarray, start: int, names=None) -> None:
         """Write rows into entries [start, start + len(rows)) (local or ghost region)."""
         cols = self.columns(names)
+        rows = np.ascontiguousarray(rows, dtype=np.float64)
         j = 0
-        m = rows.shape[0]
         for name, c in cols:
-            a = self.arrays[name]
-            v = a.view(np.float64) if a.dtype != np.float64 else a
-            blk = rows[:, j:j + c]
-            v[start:start + m] = blk if c > 1 else blk[:, 0]
+            _scatter_rows(rows, j, _rows(self.arrays[name]), int(start))
             j += c
 
     def replace_local(self, rows: np.ndarray) -> None:
@@ -171,14 +227,18 @@ class Particles:
     def drop_ghosts(self) -> None:
         n = self.n_local
         for k, a in self.arrays.items():
-            self.arrays[k] = np.ascontiguousarray(a[:n])
+            self.arrays[k] = a[:n]          # a view: the buffer keeps its room for ghosts
         self.n_ghost = 0
 
     def reorder(self, perm: np.ndarray) -> None:
-        """Permute the local particles (spatial sort); drops ghosts."""
+        """Permute the local particles in place (spatial sort); drops ghosts."""
         self.drop_ghosts()
-        for k, a in self.arrays.items():
-            self.arrays[k] = np.ascontiguousarray(a[perm])
+        n = self.n_local
+        perm = np.ascontiguousarray(perm, dtype=np.int64)
+        tmp = np.empty(3 * n)
+        for a in self.arrays.values():
+            r = _rows(a)
+            _permute_rows(r, perm, tmp[: r.size].reshape(r.shape))
 
     # -- state for I/O ------------------------------------------------------
     def local_arrays(self) -> dict[str, np.ndarray]:

@@ -84,23 +84,27 @@ class Solver:
             return p.arrays[name]
         return _EMPTY3 if vec else _EMPTY1
 
-    def prepare_neighbours(self):
-        """Wrap, (re)decompose and migrate, spatially sort, build ghosts and the tree."""
+    def prepare_neighbours(self, sort: bool = True):
+        """Wrap, (re)decompose and migrate, spatially sort, build ghosts and the tree.
+
+        The sort only keeps memory reads local (the tree orders particles itself); in one
+        step particles move ~0.1 h, so the driver asks for it every few steps (`sort`).
+        With MPI it is done every time: migration rebuilds the local set in owner order."""
         p = self.parts
         p.drop_ghosts()
         if self.comm.size > 1:
             self._balance()
         self.stats.bytes_migrated += migrate(self.comm, p, self.domains, self.box, self.periodic)
-        perm = neighbours.spatial_order(p.local("pos"))
-        p.reorder(perm)
+        if sort or self.comm.size > 1:
+            p.reorder(neighbours.spatial_order(p.local("pos")))
         self._build_ghosts_and_tree()
 
     def ensure_neighbours(self):
         """Lists and ghosts for the current positions, if there are none yet (a restart
-        restores the rates from the checkpoint, not the lists). Only re-orders particles
-        then, so it must run before a step takes any index of them."""
+        restores the rates from the checkpoint, not the lists). It keeps the checkpoint's
+        particle order (serial), so a restarted run sums in the same order as the original."""
         if self.nd is None:
-            self.prepare_neighbours()
+            self.prepare_neighbours(sort=False)
 
     def _balance(self):
         """ORB when there is none yet, or when the work imbalance passes the threshold."""
@@ -282,11 +286,11 @@ class Solver:
         yield
         self.stats.seconds[name] += _time.perf_counter() - t0
 
-    def compute_rates(self, time, active=None):
+    def compute_rates(self, time, active=None, sort=True):
         """All passes for the active set (default: every local particle)."""
         p = self.parts
         with self._timed("neighbours"):
-            self.prepare_neighbours()
+            self.prepare_neighbours(sort)
         # the active set is chosen after migration and sorting, which re-order particles
         # (block time-steps will pass a rung-selection callable here)
         active = np.ones(p.n_local, dtype=np.bool_) if active is None else active(p)

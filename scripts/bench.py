@@ -198,6 +198,7 @@ def one_scene(args):
     numba.set_num_threads(args.threads)
     from gdsph_cli import config as config_mod
     from gdsph_cli.driver import init_particles, load_initial_conditions
+    from gdsph_cli.driver import SORT_EVERY
     from gdsph_cli.integrate import kdk_step, global_dt
     from gdsph_cli.solver import Solver
     from pathlib import Path
@@ -213,9 +214,9 @@ def one_scene(args):
     t = kdk_step(s, t0, global_dt(p))
     sec0 = dict(s.stats.seconds)
     walls = []
-    for _ in range(args.steps):
+    for k in range(args.steps):
         w0 = time.perf_counter()
-        t = kdk_step(s, t, global_dt(p))
+        t = kdk_step(s, t, global_dt(p), sort=k % SORT_EVERY == 0)   # as the driver does
         walls.append(time.perf_counter() - w0)
     walls.sort()
     N = p.n_local

@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from ..boundaries import wrap_positions
+from ..neighbours import bounds
 
 
 @njit(cache=True, error_model="numpy")
@@ -109,7 +110,7 @@ class Halo:
         pos = parts.local("pos")
         me = comm.rank
         if n:
-            plo, phi = pos.min(axis=0), pos.max(axis=0)
+            plo, phi = bounds(pos)
         else:
             plo, phi = np.full(3, np.inf), np.full(3, -np.inf)
         srcs, shifts, counts = [], [], np.zeros(comm.size, dtype=np.int64)
