@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 
 from .errors import SimulationError
 
@@ -92,12 +93,25 @@ def check_divergence(parts, limit, comm=None) -> float:
     return value
 
 
+@njit(parallel=True, cache=True)
+def _n_nonfinite(a):
+    """Number of non-finite entries of a float array (one pass, no temporaries)."""
+    v = a.reshape(-1)
+    c = 0
+    for i in prange(v.shape[0]):
+        if not np.isfinite(v[i]):
+            c += 1
+    return c
+
+
 def _check_local(parts) -> None:
     n = parts.n_local
     for name in EVOLVED:
         if not parts.has(name):
             continue
         a = parts.arrays[name][:n]
+        if _n_nonfinite(np.ascontiguousarray(a)) == 0:
+            continue
         bad = ~np.isfinite(a)
         if bad.ndim > 1:
             bad = bad.any(axis=1)
