@@ -101,8 +101,10 @@ class Solver:
 
     def ensure_neighbours(self):
         """Lists and ghosts for the current positions, if there are none yet (a restart
-        restores the rates from the checkpoint, not the lists). It keeps the checkpoint's
-        particle order (serial), so a restarted run sums in the same order as the original."""
+        restores the rates from the checkpoint, not the lists). Serially it keeps the
+        checkpoint's particle order, so a restarted run sums in the same order as the
+        original; with MPI it migrates and re-orders, so it must run before a step takes any
+        index of them."""
         if self.nd is None:
             self.prepare_neighbours(sort=False)
 
