@@ -26,7 +26,9 @@ def compression_rate(energy_conserving, wm, mb, IRa, vgW, vgW0):
 
 
 @njit(inline="always", cache=True, error_model="numpy")
-def induction_pair(wm, cvg, d0, d1, d2, Bax, Bay, Baz, BagW):
-    """wm = m_b ws_ab; cvg = compression_rate; d = v_ab; BagW = B_a . gradW."""
+def induction_pair(energy_conserving, wm, mb, IRa, d0, d1, d2, Bax, Bay, Baz, BagW, vgW, vgW0):
+    """Pair term of dB_a/dt. wm = m_b ws_ab; d = v_ab; BagW = B_a . gradW; vgW, vgW0 =
+    v_ab . gradW with and without f_a (`compression_rate`)."""
+    cvg = compression_rate(energy_conserving, wm, mb, IRa, vgW, vgW0)
     return (-wm * d0 * BagW + cvg * Bax, -wm * d1 * BagW + cvg * Bay,
             -wm * d2 * BagW + cvg * Baz)

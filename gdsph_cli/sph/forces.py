@@ -28,12 +28,12 @@ from numba import njit, prange
 from .diffusion import kappa_shock, kappa_turb
 from ..mhd.cleaning import clean_dB_pair, clean_dpsi_pair, psi_decay
 from ..mhd.divergence import curlB_pair, divB_pair, eps_divB
-from ..mhd.induction import compression_rate, induction_pair
+from ..mhd.induction import induction_pair
 from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
 from .ideal import pdv_pair
-from .pairs import antisym_weight, grad_wbar, load_leaf, neighbour, select_pairs
+from .pairs import antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
 from .viscosity import av_pi
 
 
@@ -134,8 +134,8 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
             for jj in range(m):
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
                 r = math.sqrt(r2)
-                Gk = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], do_fa, faa,
-                               fa[b] if do_fa else 1.0)
+                Gk, Gk0 = grad_wbar_and_plain(kid, r, iHa, iH[b], gna, gn[b], do_fa, faa,
+                                              fa[b] if do_fa else 1.0)
                 mb = mass[b]
                 d0 = va0 - vel[b, 0]
                 d1 = va1 - vel[b, 1]
@@ -205,11 +205,8 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                     i0z += tz - mG * fpair * dz
                     if do_tensile:
                         tdiv += tensile_pair(mb, fa_ab, fb_ab, BagW, BbgW)
-                    Gk0 = Gk
-                    if ec_ind and do_fa:
-                        Gk0 = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], False, 1.0, 1.0)
-                    cvg = compression_rate(ec_ind, wm, mb, IRa, wgW, wdotr * Gk0)
-                    ix, iy, iz = induction_pair(wm, cvg, e0, e1, e2, Bax, Bay, Baz, BagW)
+                    ix, iy, iz = induction_pair(ec_ind, wm, mb, IRa, e0, e1, e2, Bax, Bay, Baz,
+                                                BagW, wgW, wdotr * Gk0)
                     ibx += ix
                     iby += iy
                     ibz += iz

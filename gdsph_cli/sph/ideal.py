@@ -26,8 +26,8 @@ import math
 import numba
 from numba import njit, prange
 
-from ..mhd.induction import compression_rate, induction_pair
-from .pairs import antisym_weight, grad_wbar, load_leaf, neighbour, select_pairs
+from ..mhd.induction import induction_pair
+from .pairs import antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
 
 
 @njit(inline="always", cache=True, error_model="numpy")
@@ -67,8 +67,8 @@ def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
             for jj in range(m):
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
                 r = math.sqrt(r2)
-                Gk = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], do_fa, faa,
-                               fa[b] if do_fa else 1.0)
+                Gk, Gk0 = grad_wbar_and_plain(kid, r, iHa, iH[b], gna, gn[b], do_fa, faa,
+                                              fa[b] if do_fa else 1.0)
                 mb = mass[b]
                 e0 = wa0 - vdr[b, 0]
                 e1 = wa1 - vdr[b, 1]
@@ -80,11 +80,8 @@ def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
                 if do_mhd:
                     BagW = (Bax * dx + Bay * dy + Baz * dz) * Gk
                     wm = antisym_weight(tsph, mb, IRa, IR[b])
-                    Gk0 = Gk
-                    if ec_ind and do_fa:
-                        Gk0 = grad_wbar(kid, r, iHa, iH[b], gna, gn[b], False, 1.0, 1.0)
-                    cvg = compression_rate(ec_ind, wm, mb, IRa, wdotr * Gk, wdotr * Gk0)
-                    ix, iy, iz = induction_pair(wm, cvg, e0, e1, e2, Bax, Bay, Baz, BagW)
+                    ix, iy, iz = induction_pair(ec_ind, wm, mb, IRa, e0, e1, e2, Bax, Bay, Baz,
+                                                BagW, wdotr * Gk, wdotr * Gk0)
                     bx += ix
                     by += iy
                     bz += iz

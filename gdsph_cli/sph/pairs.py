@@ -87,11 +87,19 @@ def neighbour(jj, sel, cand, c0, buf, xa, ya, za):
 def grad_wbar(kid, r, iHa, iHb, gna, gnb, do_fa, faa, fab):
     """Gk with grad_a Wbar_ab = r_ab Gk: the f_a-weighted kernel-gradient average of both
     smoothing lengths (physics.md 3.3). The one pair gradient of every symmetric pass."""
+    return grad_wbar_and_plain(kid, r, iHa, iHb, gna, gnb, do_fa, faa, fab)[0]
+
+
+@njit(inline="always", cache=True, error_model="numpy")
+def grad_wbar_and_plain(kid, r, iHa, iHb, gna, gnb, do_fa, faa, fab):
+    """(Gk, Gk0): `grad_wbar` and the same average without f_a, from one evaluation of the
+    two kernel gradients (Gk0 feeds the energy-conserving induction, mhd/induction.py)."""
     ga = gna * dfu_over_u(kid, r * iHa)
     gb = gnb * dfu_over_u(kid, r * iHb)
+    g0 = 0.5 * (ga + gb)
     if do_fa:
-        return 0.5 * (faa * ga + fab * gb)
-    return 0.5 * (ga + gb)
+        return 0.5 * (faa * ga + fab * gb), g0
+    return g0, g0
 
 
 @njit(inline="always", cache=True, error_model="numpy")
