@@ -119,7 +119,11 @@ def _permute_rows(a, perm, tmp):
 
 
 def _rows(a: np.ndarray) -> np.ndarray:
-    """(N, ncomp) float64 view of an 8-byte field array."""
+    """(N, ncomp) float64 view of an 8-byte field array. Field arrays are leading slices of
+    C-contiguous buffers; anything else would make reshape copy and the writes through
+    this view vanish, so it is refused."""
+    if not a.flags.c_contiguous:
+        raise ValueError("particle field arrays must be C-contiguous")
     v = a.view(np.float64) if a.dtype != np.float64 else a
     return v.reshape(a.shape[0], -1)
 
