@@ -41,7 +41,8 @@ viscosity:
 diffusion:
   thermal: true
   C: 0.03
-  shock: false
+  shock: false      # paper eqs. 31-33; true: L1 of v_x, v_y, P 16-28 % lower at 3.5-4x the CPU
+                    # (docs/validation/brio_wu/README.md; constant AV gains as much for free)
 mhd:
   enabled: true
   tensile_correction: true
