@@ -23,12 +23,15 @@ def test_momentum_conserved_to_roundoff_kh(run_scene, read_log, formulation):
     assert log["E_kin"][-1] != log["E_kin"][0]
 
 
+@pytest.mark.parametrize("shock", [False, True], ids=["", "shock_conduction"])
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
-def test_energy_conserved_sod(run_scene, read_log, formulation):
+def test_energy_conserved_sod(run_scene, read_log, formulation, shock):
+    """Also with the thermal shock conduction (physics.md 8.3): its pair flux is antisymmetric
+    in a and b, so it moves thermal energy between particles and conserves the total."""
     d = {"ic": {"generator": "sod", "nx": 48, "ny_left": 8, "nz_left": 8},
-         "sph": {"formulation": formulation},
+         "sph": {"formulation": formulation}, "diffusion": {"shock": shock},
          "time": {"t_end": 0.2}}
-    out = run_scene(d, f"sod_{formulation}")
+    out = run_scene(d, f"sod_{formulation}_{'shock' if shock else 'default'}")
     log = read_log(out / "log.csv")
     E = log["E_tot"]
     assert log["time"][-1] == pytest.approx(0.2)
