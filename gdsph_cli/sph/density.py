@@ -141,7 +141,10 @@ def gradient_pass(kid, sigma, pos, vel, mass, h, rho, irho, u, vf, active,
             gx = gy = gz = 0.0
             Rn = mass[a] * dvds_S[a] if do_switch else 0.0
             Rd = mass[a]
-            vs = 2.0 * vf[a]
+            # v_sig,a = max_b [(c_a + c_b)/2 - min(0, w_ab)] over b including a itself, whose
+            # self pair gives c_a (physics.md 8.2 step 5; ChaNGa's maxVSignal): not the Courant
+            # form c_a + c_b, which would halve the decay time and cut alpha_loc up to 4x
+            vs = vf[a]
             m = select_gather(xa, ya, za, H2, buf, nc, sel)
             for jj in range(m):
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
