@@ -18,7 +18,6 @@ import difflib
 import math
 import os
 import re
-import tempfile
 import types
 import typing
 from dataclasses import dataclass, field
@@ -36,7 +35,7 @@ from .errors import InputError
 @dataclass
 class ICConfig:
     generator: Optional[str] = None
-    file: Optional[str] = None          # resolved to an absolute path at load time
+    file: Optional[str] = None          # relative: to the working directory; made absolute at load
     nx: Optional[int] = None
     seed: int = 0
     options: dict = field(default_factory=dict)   # generator Params, resolved
@@ -673,13 +672,13 @@ def config_from_dict(d: dict, source: str, *, base_dir: str | None = None,
                      overridden: Mapping[str, str] | None = None) -> Config:
     """Validate a plain dict (as read from YAML) into a Config; errors name ``source``.
 
-    ``base_dir``: relative ``ic.file`` paths are resolved against it (default: the
-    directory of ``source`` if that is a file, else the working directory).
+    ``base_dir``: relative ``ic.file`` paths are resolved against it (default: the working
+    directory, as for every relative path of a parameter file, --set and -o; README).
     ``check_files=False`` skips the IC-file existence check (restart from a checkpoint).
     ``overridden``: dotted keys set on the command line -> the label errors should name.
     """
     if base_dir is None:
-        base_dir = os.path.dirname(os.path.abspath(source)) if os.path.isfile(source) else os.getcwd()
+        base_dir = os.getcwd()
     ctx = _Ctx(source, dict(overridden or {}), base_dir, check_files)
     return _build(d, ctx)
 
@@ -695,6 +694,9 @@ def parse_override(text: str, source: str = "--set") -> tuple[str, Any]:
 
 def apply_overrides(d: dict, overrides: Sequence[str], source: str) -> dict:
     """A copy of ``d`` with each 'a.b=value' set (value parsed as YAML).
+
+    ``ic.file=F`` replaces a generator: ic.generator and its options are dropped (ic.seed is
+    kept); ``ic.generator=NAME`` likewise drops an ic.file.
 
     Unknown keys and bad values of overridden keys raise InputError naming ``source``
     (normally '--set'); problems elsewhere are left for config_from_dict to report.
@@ -718,6 +720,11 @@ def apply_overrides(d: dict, overrides: Sequence[str], source: str) -> dict:
             node = nxt
         node[parts[-1]] = value
         labels[key] = source
+        if key == "ic.file" and value is not None:
+            # an IC file replaces the scene's generator and all of its options (seed stays)
+            out["ic"] = {k: v for k, v in out["ic"].items() if k in ("file", "seed")}
+        elif key == "ic.generator" and value is not None:
+            out["ic"].pop("file", None)         # ... and a generator replaces an IC file
     # check the overridden keys now, so errors name the command line, not the file
     try:
         _build(out, _Ctx("<params>", labels, os.getcwd(), check_files=True))
@@ -728,15 +735,18 @@ def apply_overrides(d: dict, overrides: Sequence[str], source: str) -> dict:
 
 
 def load_config(path: str, overrides: Sequence[str] = ()) -> Config:
-    """Read a parameter file, apply ``--set`` overrides, validate. Raises InputError."""
+    """Read a parameter file, apply ``--set`` overrides, validate. Raises InputError.
+
+    Relative paths in the file (ic.file, output.dir) are relative to the working directory,
+    like those of --set and -o, not to the file's own directory.
+    """
     raw = read_yaml(path)
     if raw is not None and not isinstance(raw, dict):
         raise InputError(f"{path}: (top level): expected a mapping of sections "
                          f"({', '.join(SECTIONS)}), got {_show(raw)}")
     d = apply_overrides(raw or {}, overrides, "--set")
     labels = {parse_override(o)[0]: "--set" for o in overrides}
-    return config_from_dict(d, path, base_dir=os.path.dirname(os.path.abspath(path)),
-                            overridden=labels)
+    return config_from_dict(d, path, overridden=labels)
 
 
 def config_to_dict(cfg: Config) -> dict:
@@ -758,16 +768,8 @@ def dump_config(cfg: Config, path: str) -> None:
     text = ("# gdsph: fully resolved parameters of this run; `gdsph run` on this file reproduces it\n"
             + yaml.dump(config_to_dict(cfg), Dumper=_Dumper, sort_keys=False,
                       default_flow_style=False, allow_unicode=True))
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".used_params.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    from .io.atomic import atomic_write_text     # its temp file honours the umask (0644)
+    atomic_write_text(path, text)
 
 
 def features(cfg: Config) -> frozenset[str]:

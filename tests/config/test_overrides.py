@@ -113,6 +113,23 @@ def test_exactly_one_ic_source_blames_the_right_place(tmp_path, fake_generator):
     p = tmp_path / "p.yaml"
     p.write_text("sph: {kernel: cubic}\n")
     assert set_error(str(p), "ic.nx=8").startswith(f"{p}: ic: expected exactly one")
-    p.write_text("ic: {generator: fake_tube}\n")
+    p.write_text("ic: {file: x.h5}\n")
+    assert set_error(str(p), "ic.file=null").startswith("--set: ic: expected exactly one")
+
+
+def test_ic_file_replaces_the_generator(tmp_path, monkeypatch, fake_generator):
+    """--set ic.file=F on a generator scene: the generator and its options go, ic.seed stays;
+    --set ic.generator=NAME on a file scene drops the file."""
+    p = tmp_path / "p.yaml"
+    p.write_text("ic: {generator: fake_tube, nx: 4, rho_left: 2.0, seed: 3}\n")
     (tmp_path / "x.h5").write_bytes(b"")
-    assert set_error(str(p), f"ic.file={tmp_path / 'x.h5'}").startswith("--set: ic: expected exactly one")
+    monkeypatch.chdir(tmp_path)
+    cfg = C.load_config(str(p), ["ic.file=x.h5"])
+    assert cfg.ic.file == str(tmp_path / "x.h5") and cfg.ic.generator is None
+    assert cfg.ic.options == {} and cfg.ic.nx is None and cfg.ic.seed == 3
+    p.write_text("ic: {file: x.h5}\n")
+    cfg = C.load_config(str(p), ["ic.generator=fake_tube", "ic.nx=8"])
+    assert cfg.ic.file is None and cfg.ic.generator == "fake_tube" and cfg.ic.nx == 8
+    # options given after the file still belong to no generator: an error naming --set
+    p.write_text("ic: {generator: fake_tube}\n")
+    assert set_error(str(p), "ic.file=x.h5", "ic.nx=8").startswith("--set: ic.nx: only used with")

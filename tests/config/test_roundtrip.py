@@ -39,6 +39,7 @@ def test_ic_file_roundtrip_from_another_directory(tmp_path, monkeypatch):
     out.mkdir(parents=True)
     (scene / "ic.h5").write_bytes(b"")
     (scene / "p.yaml").write_text("ic: {file: ic.h5}\ntime: {t_end: 0.2}\n")
+    monkeypatch.chdir(scene)                    # ic.file is relative to the working directory
     cfg = C.load_config(str(scene / "p.yaml"))
     monkeypatch.chdir(tmp_path)
     back = roundtrip(cfg, out / "used_params.yaml")   # reproducible from the dump alone

@@ -156,14 +156,18 @@ def test_missing_parameter_file(tmp_path):
     assert msg == f"{tmp_path / 'nope.yaml'}: file not found"
 
 
-def test_ic_file_relative_to_yaml_directory(tmp_path, monkeypatch):
+def test_ic_file_relative_to_working_directory(tmp_path, monkeypatch):
+    # one rule for every relative path (README): the working directory, not the YAML's
     sub = tmp_path / "scene"
     sub.mkdir()
     (sub / "ic.h5").write_bytes(b"")
-    path = write(sub, "ic: {file: ic.h5}\n")
+    path = write(sub, "ic: {file: scene/ic.h5}\n")
     monkeypatch.chdir(tmp_path)                 # not the YAML's directory
     cfg = C.load_config(path)
     assert cfg.ic.file == str(sub / "ic.h5")
+    path = write(sub, "ic: {file: ic.h5}\n")   # next to the YAML, but not in the cwd
+    msg = error_of(path)
+    assert msg.startswith(f"{path}: ic.file: ") and str(tmp_path / "ic.h5") in msg, msg
 
 
 # --- types -------------------------------------------------------------------
