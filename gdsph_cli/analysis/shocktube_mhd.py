@@ -1,6 +1,6 @@
 """MHD shock tubes (Brio & Wu 1988) against a tabulated grid solution.
 
-The reference (``/work/shared/refs/brio_wu_t0.2_n2048.csv``, README there) has the interface at
+The reference (``gdsph_cli/data/refs/brio_wu_t0.2_n2048.csv``, README there) has the interface at
 x = 0 and is self-similar in x/t, so it is shifted to the scene's interface. The `brio-wu` scene
 is periodic on [0, L) with a second, mirrored interface at x = 0 == L. Particles are compared
 only inside the *wave region* of the interface at x_i, [x_i - c_f,L t, x_i + c_f,R t], bounded by
@@ -72,19 +72,19 @@ def wave_window(t: float, x_interface: float, box_x: float, gamma: float,
 
 
 def reference_path(name: str = "brio_wu_t0.2_n2048.csv") -> str:
-    """A file of the project's shared reference solutions: $GDSPH_REFS/name, else
-    ../shared/refs/name beside the repository (where CI puts its copy), else /work/shared/refs."""
+    """A tabulated reference solution: $GDSPH_REFS/name if that file exists (an override),
+    else the copy shipped with the package, gdsph_cli/data/refs/name (README there)."""
     import os
     from pathlib import Path
     cands = []
     if os.environ.get("GDSPH_REFS"):
         cands.append(Path(os.environ["GDSPH_REFS"]) / name)
-    repo = Path(__file__).resolve().parents[2]
-    cands += [repo.parent / "shared" / "refs" / name, Path("/work/shared/refs") / name]
+    packaged = Path(__file__).resolve().parents[1] / "data" / "refs" / name
+    cands.append(packaged)
     for c in cands:
         if c.is_file():
             return str(c)
-    return str(cands[-1])
+    return str(packaged)
 
 
 def read_reference(path: str) -> dict[str, np.ndarray]:
