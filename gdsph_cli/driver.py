@@ -5,9 +5,16 @@ Output cadence (output.*): a snapshot at the start time, at every multiple of sn
 simulation time (not landed on: that would change the step sequence and break bit-exact
 restarts), every checkpoint_wall_minutes of wall time, and whenever the run ends (t_end,
 max_steps, SIGINT/SIGTERM, a file named STOP in the output directory).
+
+A run that ends early returns a non-zero status after its checkpoint: EXIT_STOP_FILE (3) for
+STOP (renamed to STOP.consumed, so a restart goes on), 128 + the signal's number for SIGTERM
+(143); SIGINT raises KeyboardInterrupt instead (so an in-process caller such as pytest stops
+as well), which the CLI turns into 130. A new run refuses an output directory that already
+holds a run unless told to overwrite it (run(..., overwrite=True), `gdsph run --overwrite`).
 """
 from __future__ import annotations
 
+import collections
 import math
 import os
 import signal
@@ -25,9 +32,20 @@ from .particles import Particles
 from .solver import Solver
 
 LOG_NAME = "log.csv"
+STOP_NAME = "STOP"                  # a file of this name in the output directory stops the run
+STOP_CONSUMED = "STOP.consumed"     # ... and is renamed to this when the run has stopped
+# the files of a run in its output directory (a new run refuses to mix with them)
+RUN_FILES = (LOG_NAME, "snapshot_*.h5", "checkpoint_*.h5", "used_params.yaml", STOP_NAME,
+             STOP_CONSUMED)
+# exit statuses of a run that stopped early, after writing its checkpoint (README "Using it"):
+# a STOP file 3, a signal 128 + its number (SIGINT 130, SIGTERM 143), like a shell
+EXIT_STOP_FILE = 3
 # steps between spatial sorts of the particles: the sort and permutation of every array were
 # a fifth of the serial neighbour stage, and locality barely changes in a few steps
 SORT_EVERY = 8
+# the ETA extrapolates the wall time per unit of simulation time (and per step) over this
+# many recent steps; the first step of a process, which compiles kernels, is never among them
+ETA_STEPS = 32
 
 
 # ---------------------------------------------------------------------------
@@ -97,9 +115,13 @@ class Run:
         self.restarted = restarted
         self.solver = Solver(cfg, parts, self.box, self.periodic, self.comm)
         self.stop_reason = None
+        self.exit_status = 0            # 0: t_end or max_steps; EXIT_STOP_FILE; 128 + signal
+        self.stop_signal = None
         self._signal = None
         self._last_progress = 0.0
         self._progress_tty = sys.stdout.isatty()
+        self._recent = collections.deque(maxlen=ETA_STEPS)   # (wall, time, step) after steps
+        self._kernels_t0 = None         # set while the first step still has to compile
 
     # -- outputs ----------------------------------------------------------
     def cfg_dict(self):
@@ -150,22 +172,24 @@ class Run:
 
     # -- progress ---------------------------------------------------------
     def progress(self, dt, ups, force=False):
+        """After every step: record its end for the ETA; a progress line at most every 0.5 s
+        (terminal) or 10 s (file)."""
         if self.quiet:
             return
         now = _time.time()
+        s = self.state
+        if not self._recent or self._recent[-1][2] != s["step"]:
+            self._recent.append((now, s["time"], s["step"]))
+        if self._kernels_t0 is not None and s["step"] > self._step_start:
+            # a restart: its first step compiled (or loaded) the kernels
+            sys.stdout.write(f"kernels ready, first step took {now - self._kernels_t0:.1f} s\n")
+            self._kernels_t0 = None
         every = 0.5 if self._progress_tty else 10.0
         if not force and now - self._last_progress < every:
             return
         self._last_progress = now
-        s = self.state
         t_end = self.cfg.time.t_end
-        t0 = self._t_start
-        frac = (s["time"] - t0) / (t_end - t0) if t_end > t0 else 1.0
-        el = now - self._wall_start
-        eta = el * (1.0 - frac) / frac if frac > 0 else float("nan")
-        if self.cfg.time.max_steps is not None and s["step"] > self._step_start:
-            eta_s = el * (self.cfg.time.max_steps - s["step"]) / (s["step"] - self._step_start)
-            eta = min(eta, eta_s) if math.isfinite(eta) else eta_s
+        eta = self._eta()
         line = (f"t = {s['time']:.6g} / {t_end:.6g}  step {s['step']}  dt {dt:.3e}  "
                 f"{ups:.3g} updates/s  ETA {_fmt_dur(eta)}")
         if self._progress_tty:
@@ -173,6 +197,32 @@ class Run:
         else:
             sys.stdout.write(line + "\n")
         sys.stdout.flush()
+
+    def _eta(self) -> float:
+        """Seconds to t_end (or max_steps, if sooner) at the measured rate of the recent
+        steps, wall time per unit of simulation time: not the elapsed time, which includes
+        the compilation of the kernels. NaN until two steps have been measured."""
+        if len(self._recent) < 2:
+            return float("nan")
+        (w0, t0, n0), (w1, t1, n1) = self._recent[0], self._recent[-1]
+        eta = float("nan")
+        if t1 > t0:
+            eta = (w1 - w0) / (t1 - t0) * max(self.cfg.time.t_end - t1, 0.0)
+        if self.cfg.time.max_steps is not None and n1 > n0:
+            eta_s = (w1 - w0) / (n1 - n0) * max(self.cfg.time.max_steps - n1, 0)
+            eta = min(eta, eta_s) if math.isfinite(eta) else eta_s
+        return eta
+
+    def _kernels_message(self) -> None:
+        """One line before the first solver call: Numba compiles the kernels on the first run
+        after an install or an edit of the package (about a minute), else loads them."""
+        if self.quiet:
+            return
+        what = ("compiling kernels (first run on this machine only, about a minute) ..."
+                if kernel_cache_cold() else "loading kernels ...")
+        sys.stdout.write(what + ("\n" if self.restarted else " "))
+        sys.stdout.flush()
+        self._kernels_t0 = _time.time()
 
     # -- signals ----------------------------------------------------------
     def _on_signal(self, signum, frame):
@@ -183,7 +233,7 @@ class Run:
         sig = self._signal if self._signal is not None else 0
         stop_file = wall_due = 0
         if self.root:
-            stop_file = int(os.path.exists(os.path.join(self.outdir, "STOP")))
+            stop_file = int(os.path.exists(os.path.join(self.outdir, STOP_NAME)))
             wall_due = int((_time.time() - self._last_ckpt_wall)
                            > 60.0 * self.cfg.output.checkpoint_wall_minutes)
         if self.comm.size > 1:
@@ -192,9 +242,25 @@ class Run:
         why = None
         if sig:
             why = f"signal {signal.Signals(sig).name}"
+            self.exit_status, self.stop_signal = 128 + sig, sig
         elif stop_file:
             why = "STOP file"
+            self.exit_status = EXIT_STOP_FILE
         return why, bool(wall_due)
+
+    def _consume_stop_file(self) -> str:
+        """Rename outdir/STOP to STOP.consumed (rank 0), so that a restart does not stop at
+        once; the words for the final message."""
+        if not self.root:
+            return ""
+        src = os.path.join(self.outdir, STOP_NAME)
+        try:
+            os.replace(src, os.path.join(self.outdir, STOP_CONSUMED))
+            return f"; {STOP_NAME} renamed to {STOP_CONSUMED}"
+        except FileNotFoundError:
+            return ""
+        except OSError as e:
+            return f"; could not rename {src} ({e.strerror}): remove it before a restart"
 
     # -- loop -------------------------------------------------------------
     def next_output_time(self):
@@ -219,9 +285,14 @@ class Run:
         self._t_start = s["time"]
         self._step_start = s["step"]
         try:
+            self._kernels_message()
             if not self.restarted:
                 wall0 = _time.time()
                 self.solver.compute_rates(s["time"])
+                if self._kernels_t0 is not None:
+                    sys.stdout.write(f"done in {_time.time() - self._kernels_t0:.1f} s\n")
+                    sys.stdout.flush()
+                    self._kernels_t0 = None
                 check_finite(self.parts, self.comm)
                 if cfg.output.snapshot_dt:
                     s["next_snap_t"] = s["time"] + cfg.output.snapshot_dt
@@ -313,11 +384,18 @@ class Run:
         self.progress(0.0, nst * self._n_global() / el if el > 0 else 0.0, force=True)
         self.write_snapshot()
         path = self.write_checkpoint()
+        note = self._consume_stop_file() if self.exit_status == EXIT_STOP_FILE else ""
+        if self.exit_status:
+            note += f"; exit status {self.exit_status}"
+        where = f"at t = {s['time']:.6g}, step {s['step']}; checkpoint {path}"
         if not self.quiet:
             sys.stdout.write(("\n" if self._progress_tty else "") +
-                             f"stopped ({self.stop_reason}) at t = {s['time']:.6g}, step "
-                             f"{s['step']}; checkpoint {path}\n")
-        return 0
+                             f"stopped ({self.stop_reason}) {where}{note}\n")
+            sys.stdout.flush()
+        if self.stop_signal == signal.SIGINT:
+            # in-process callers (pytest) stop too; the CLI turns this into exit status 130
+            raise KeyboardInterrupt(f"stopped by SIGINT {where}")
+        return self.exit_status
 
     def _backup(self) -> dict:
         """A copy of the local state before a step (the last good state if the step fails),
@@ -347,6 +425,18 @@ class Run:
                         f"last good state at t = {st['time']:.6g} in {snap} and {ck}",)
         finally:
             self.state = cur
+
+
+def kernel_cache_cold() -> bool:
+    """Cheap guess whether Numba must compile the solver's kernels: no cached force pass in
+    NUMBA_CACHE_DIR (set per source hash by gdsph_cli/__init__.py) or next to the sources."""
+    dirs = [os.environ["NUMBA_CACHE_DIR"]] if os.environ.get("NUMBA_CACHE_DIR") else \
+        [os.path.join(os.path.dirname(os.path.abspath(__file__)), "sph", "__pycache__")]
+    for d in dirs:
+        for _, _, files in os.walk(d):
+            if any(f.startswith("forces.") and f.endswith(".nbi") for f in files):
+                return False
+    return True
 
 
 def _fmt_dur(sec) -> str:
@@ -384,15 +474,57 @@ def distribute(comm, parts: Particles | None, feats) -> Particles:
     return p
 
 
-def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool = False) -> int:
+def previous_run(outdir: str) -> list[str]:
+    """The files of an earlier run in ``outdir`` that a new run would overwrite or mix with
+    (log.csv, snapshots, checkpoints, used_params.yaml, STOP, STOP.consumed), sorted."""
+    import glob
+    found = []
+    for pattern in RUN_FILES:
+        found += glob.glob(os.path.join(glob.escape(outdir), pattern))
+    return sorted(set(found))
+
+
+def _check_outdir(outdir: str, overwrite: bool) -> None:
+    """Refuse (InputError) an output directory that already holds a run, unless overwrite."""
+    if os.path.exists(outdir) and not os.path.isdir(outdir):
+        raise InputError(f"{outdir}: output directory is a file; expected a directory (-o DIR "
+                         f"or output.dir)")
+    if overwrite:
+        return
+    old = [os.path.basename(f) for f in previous_run(outdir)]
+    n_snap = sum(f.startswith("snapshot_") for f in old)
+    n_ck = sum(f.startswith("checkpoint_") for f in old)
+    if LOG_NAME in old or n_snap or n_ck:
+        what = ", ".join(x for x in (LOG_NAME if LOG_NAME in old else "",
+                                     f"{n_snap} snapshot(s)" if n_snap else "",
+                                     f"{n_ck} checkpoint(s)" if n_ck else "") if x)
+        cks = sorted(f for f in old if f.startswith("checkpoint_"))
+        cont = f", or continue it: gdsph restart {os.path.join(outdir, cks[-1])}" if cks else ""
+        raise InputError(f"{outdir}: output directory already holds a run ({what}); pass "
+                         f"--overwrite to replace it, choose another with -o DIR{cont}")
+
+
+def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool = False,
+        overwrite: bool = False) -> int:
+    """A new run into ``outdir`` (default output.dir). An output directory that already holds
+    a run (log.csv, snapshots or checkpoints) is refused with an InputError before anything
+    is written; ``overwrite`` removes that run's files (previous_run) once the initial
+    conditions have loaded, then proceeds."""
     comm = get_comm()
     outdir = outdir or cfg.output.dir
     if outdir != cfg.output.dir:
         cfg.output.dir = outdir
 
     def _load():
+        _check_outdir(outdir, overwrite)                           # before any file is touched
         arrays, box, periodic, t0 = load_initial_conditions(cfg)   # bad IC: fail before output
         parts = init_particles(cfg, arrays)
+        for old in previous_run(outdir) if overwrite else ():
+            try:
+                os.remove(old)
+            except OSError as e:
+                raise InputError(f"{old}: cannot remove the previous run's file for "
+                                 f"--overwrite ({e.strerror})") from None
         os.makedirs(outdir, exist_ok=True)
         config_mod.dump_config(cfg, os.path.join(outdir, "used_params.yaml"))
         return parts, box, periodic, t0
