@@ -21,6 +21,7 @@ import os
 import platform
 import subprocess
 import sys
+import tempfile
 import time
 
 CONFIGS = [("wendland_c4", 200), ("cubic", 58)]
@@ -272,7 +273,7 @@ def compile_time() -> float:
             "exec(open(%r).read())" % os.path.abspath(__file__))
     t = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
-                   env=dict(os.environ, NUMBA_CACHE_DIR="/tmp/gdsph-nocache-%d" % os.getpid()))
+                   env=dict(os.environ, NUMBA_CACHE_DIR=os.path.join(tempfile.gettempdir(), "gdsph-nocache-%d" % os.getpid())))
     return time.perf_counter() - t
 
 

@@ -14,7 +14,7 @@ whose waves run in -x. Bx is uniform, so div B = 0.
 Paper resolution: [1024, 24, 24] left and [512, 12, 12] right particles over x in [-2, 0) and
 [0, 2) (its "active region" is the central quarter), i.e. nx = 1024, ny_left = nz_left = 24.
 
-Reference solution for the interface at x = 2, t = 0.2: /work/shared/refs/brio_wu_t0.2_n2048.csv
+Reference solution for the interface at x = 2, t = 0.2: gdsph_cli/data/refs/brio_wu_t0.2_n2048.csv
 (interface at x = 0 there: add ``meta["x_interface"]`` = 2 to its x).
 """
 from __future__ import annotations
@@ -27,7 +27,7 @@ import numpy as np
 from .base import Generator, ICData, get_generator, params_meta
 from .sod import LENGTH_LEFT, SodParams
 
-REFERENCE = "brio_wu_t0.2_n2048.csv"   # in the shared refs (analysis.shocktube_mhd.reference_path)
+REFERENCE = "brio_wu_t0.2_n2048.csv"   # in gdsph_cli/data/refs (analysis.shocktube_mhd.reference_path)
 
 
 @dataclass

@@ -1,7 +1,7 @@
 # Brio-Wu MHD shock tube (paper Sect. 3.3; Brio & Wu 1988), thin periodic box x in [0,4), t_end 0.2
 # Left (rho, P, vx, vy, vz, Bx, By, Bz) = (1, 1, 0, 0, 0, 0.75, 1, 0) for x < 2, right (0.125, 0.1,
 # 0, 0, 0, 0.75, -1, 0); gamma = 2; second (mirrored) interface at x = 0 == 4. Reference solution:
-# /work/shared/refs/brio_wu_t0.2_n2048.csv (interface at x = 0 there: shift by 2).
+# gdsph_cli/data/refs/brio_wu_t0.2_n2048.csv (interface at x = 0 there: shift by 2).
 # The paper used nx = 1024, 24 x 24 (--set ic.nx=1024 --set ic.ny_left=24 --set ic.nz_left=24);
 # nx = 256, 12 x 12: 256 x 12 x 12 + 128 x 6 x 6 = 41472 particles.
 ic:

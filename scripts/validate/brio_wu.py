@@ -2,7 +2,7 @@
 
 Scene params/brio-wu.yaml (periodic x in [0, 4), interfaces at x = 2 and x = 0 == 4, gamma = 2),
 GDSPH and TSPH with the scene defaults (Wendland C4, 200 neighbours, AV, AR, cleaning). Reference:
-/work/shared/refs/brio_wu_t0.2_n2048.csv (Athena++ HLLD, 2048 cells, interface at x = 0), shifted
+gdsph_cli/data/refs/brio_wu_t0.2_n2048.csv (Athena++ HLLD, 2048 cells, interface at x = 0), shifted
 to x = 2; errors in the wave region of that interface only (gdsph_cli.analysis.shocktube_mhd:
 [2 - c_f,L t, 2 + c_f,R t] = [1.64, 2.74], the mirror interface's waves reach x <= 0.36 and
 x >= 3.26). B_x deviation max |B_x - 0.75| / 0.75 over all particles.
@@ -22,12 +22,18 @@ import math
 from pathlib import Path
 
 import _common  # noqa: F401
-from _common import DOCS, DPI, check_finite, run_case, scene_config, write_json
+from _common import DOCS, DPI, REPO, check_finite, run_case, scene_config, write_json
 
 from gdsph_cli.analysis.shocktube_mhd import reference_path
 
 GAMMA = 2.0
 REF = reference_path()
+
+
+def _repo_relative(path: str) -> str:
+    """The reference's path relative to the repository (as written to the JSON), else its name."""
+    p = Path(path).resolve()
+    return str(p.relative_to(REPO)) if p.is_relative_to(REPO) else p.name
 X_INTERFACE = 2.0
 PANELS = (("rho", r"$\rho$"), ("P", "P"), ("vx", r"$v_x$"), ("vy", r"$v_y$"), ("By", r"$B_y$"),
           ("u", "u"))
@@ -83,7 +89,7 @@ def main(argv=None):
     res = [int(n) for n in a.res.split(",")]
     ref = read_reference(REF)
     a.docs.mkdir(parents=True, exist_ok=True)
-    out = {"scene": "brio-wu", "t_end": 0.2, "ny_left": a.ny, "nz_left": a.ny, "reference": REF,
+    out = {"scene": "brio-wu", "t_end": 0.2, "ny_left": a.ny, "nz_left": a.ny, "reference": _repo_relative(REF),
            "l1": "particle mean |q - q_ref| in the wave window; *_vol: volume-weighted",
            "overrides": a.overrides, "runs": {}}
     finest, window = {}, None

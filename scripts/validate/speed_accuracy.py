@@ -14,13 +14,14 @@ Writes docs/validation/speed_accuracy/<scene>.json and a markdown table to stdou
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import DOCS, REPO, run_case, scene_config, write_json  # noqa: E402
+from _common import DOCS, run_case, scene_config, write_json  # noqa: E402
 
-REFS = REPO.parent / "shared" / "refs"       # ../shared/refs next to the clone
 
 KNOBS = [("cubic", 58), ("quintic", 114), ("wendland_c4", 114), ("wendland_c4", 200)]
 
@@ -43,7 +44,7 @@ def _brio_wu(cfg, res):
     except ImportError:
         return {}
     snap = read_snapshot(res.snapshots[-1])
-    ref = shocktube_mhd.read_reference(str(REFS / "brio_wu_t0.2_n2048.csv"))
+    ref = shocktube_mhd.read_reference(shocktube_mhd.reference_path())
     e = shocktube_mhd.brio_wu_errors(snap, ref, gamma=cfg.eos.gamma)
     e["L1_mean"] = sum(e[k] for k in ("rho", "vx", "vy", "By", "P")) / 5.0
     return e
@@ -60,7 +61,8 @@ def main():
     ap.add_argument("--nx", type=int, nargs="+", default=[16, 32, 64])
     ap.add_argument("--t-end", type=float)
     ap.add_argument("--forms", nargs="+", default=["gdsph", "tsph"])
-    ap.add_argument("--rundir", default="/tmp/gdsph-speed-accuracy")
+    ap.add_argument("--rundir", default=os.path.join(tempfile.gettempdir(), "gdsph-speed-accuracy"),
+                    help="scratch directory of the runs (default: %(default)s)")
     ap.add_argument("--reuse", action="store_true", help="re-analyse finished runs")
     ap.add_argument("--knobs", nargs="+", metavar="KERNEL/NGB",
                     help="a subset of " + " ".join(f"{k}/{n}" for k, n in KNOBS))

@@ -1,5 +1,5 @@
 """Brio-Wu MHD shock tube at t = 0.2 (paper Sect. 3.3) against an independent grid solution
-(/work/shared/refs/brio_wu_t0.2_n2048.csv, Athena++ HLLD): the L1 errors of rho, v_x, v_y, B_y
+(gdsph_cli/data/refs/brio_wu_t0.2_n2048.csv, Athena++ HLLD): the L1 errors of rho, v_x, v_y, B_y
 and P in the wave region of the interface at x = 2 fall with resolution, for both formulations;
 B_x (uniform and constant in exact 1D MHD, div B = 0) stays within 1 % of 0.75 everywhere."""
 import os
