@@ -31,7 +31,7 @@ from typing import Literal
 
 import numpy as np
 
-from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_int,
+from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_resolution,
                    check_positive, internal_energy, params_meta)
 from .lattice import LATTICES, make_lattice
 
@@ -101,7 +101,7 @@ class AlfvenWave(Generator):
     def build(self, params: AlfvenParams) -> ICData:
         p = params
         check_choice("lattice", p.lattice, LATTICES)
-        check_int("nx", p.nx, minimum=2)
+        check_resolution("nx", p.nx, p.neighbours, across="the box along x")
         for a, L in enumerate(p.box_nominal):
             check_positive(f"box_nominal[{a}]", L)
         for key in ("wavelength", "rho", "P", "B_parallel", "neighbours"):

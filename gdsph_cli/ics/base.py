@@ -152,6 +152,25 @@ def assemble(pos, vel, mass, u, rho, *, box, neighbours: float, meta: dict,
                   periodic=np.asarray(periodic, dtype=bool), meta=meta)
 
 
+def param_docs(params_cls) -> dict[str, str]:
+    """What each field of a generator's Params means, from the comment after the field in the
+    source (``nx: int = 64   # particles along x``); fields without one are left out.
+    Subclasses (mhd-kh's Params extends kh's) override their bases' comments."""
+    import inspect
+    import re
+    docs: dict[str, str] = {}
+    for klass in reversed(params_cls.__mro__):
+        if not dataclasses.is_dataclass(klass) or klass is object:
+            continue
+        try:
+            src = inspect.getsource(klass)
+        except (OSError, TypeError):
+            continue
+        for m in re.finditer(r"^\s+(\w+)\s*:[^=\n]*=[^#\n]*#\s*(.+?)\s*$", src, re.M):
+            docs[m.group(1)] = m.group(2)
+    return docs
+
+
 def params_meta(name: str, params) -> dict:
     """Scene parameters as plain values for the IC file header."""
     meta: dict[str, Any] = {"generator": name}
@@ -186,6 +205,36 @@ def check_positive(key: str, value, *, minimum: float = 0.0, strict: bool = True
         raise InputError(f"ic.{key}: expected a number {rel} {minimum:g}, got {value!r}")
 
 
+# Resolution along a scene's structured direction(s): at least two kernel supports across
+# (2 x 2h = 4 eta spacings, physics.md 2.4: 7.3 at 200 neighbours, 4.8 at 58), and never fewer
+# than MIN_ACROSS particles, so that a state or a wavelength has some particles that its
+# neighbours do not all see across the periodic boundary.
+MIN_ACROSS = 8
+
+
+def _positive_number(x) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) \
+        and math.isfinite(x) and x > 0
+
+
+def min_across(neighbours, multiple_of: int = 1) -> int:
+    """Smallest particle count across that holds two kernel supports (see MIN_ACROSS)."""
+    n = MIN_ACROSS
+    if _positive_number(neighbours):
+        n = max(n, math.ceil(4.0 * eta_for(neighbours) - 1e-9))
+    return -(-n // multiple_of) * multiple_of
+
+
+def check_resolution(key: str, value, neighbours, *, across: str = "the box",
+                     multiple_of: int = 1, note: str = "") -> None:
+    """``ic.<key>`` (particles along the resolved direction) >= min_across(neighbours)."""
+    why = f"two kernel supports across {across}"
+    if _positive_number(neighbours):
+        why += f", {4.0 * eta_for(neighbours):.1f} spacings with {float(neighbours):g} neighbours"
+    check_int(key, value, minimum=min_across(neighbours, multiple_of), multiple_of=multiple_of,
+              why=why + (f"; {note}" if note else ""))
+
+
 def check_gamma(gamma) -> None:
     check_positive("gamma", gamma, minimum=1.0)
 
@@ -195,7 +244,7 @@ def check_thin_lattice(p) -> None:
     the lattice periodic in z (hcp stacks ABAB, so it needs an even count)."""
     from .lattice import LATTICES
     check_choice("lattice", p.lattice, LATTICES)
-    check_int("nx", p.nx, minimum=4)
+    check_resolution("nx", p.nx, p.neighbours, across="the box along x")
     if p.lattice == "hcp":
         check_int("nz_layers", p.nz_layers, minimum=2, multiple_of=2,
                   why="hcp layers stack ABAB, periodic only with an even count")

@@ -19,7 +19,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import InputError
-from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_int,
+from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_resolution,
                    check_positive, internal_energy, params_meta)
 from .lattice import LATTICES, make_lattice
 
@@ -52,7 +52,7 @@ class MHDBlast(Generator):
     def build(self, params: BlastParams) -> ICData:
         p = params
         check_choice("lattice", p.lattice, LATTICES)
-        check_int("nx", p.nx, minimum=2)
+        check_resolution("nx", p.nx, p.neighbours)
         for key in ("rho", "P_in", "P_out", "radius", "beta_out", "neighbours"):
             check_positive(key, getattr(p, key))
         if not p.radius < 0.5:

@@ -41,7 +41,7 @@ Y_LOW, Y_HIGH = 0.25, 0.75     # nominal interfaces
 @dataclass
 class KHParams:
     nx: int = 64                  # particles along x on the outer (rho_outer) lattice
-    nz_layers: int = 16           # box thickness in outer-lattice layers; see below
+    nz_layers: int = 16           # box thickness in outer-lattice layers (multiples of 8 fit the inner lattice best; the kh scenes use 8, for speed)
     interface: Literal["sharp", "smooth"] = "sharp"
     lattice: Literal["hcp", "cubic"] = "hcp"
     rho_outer: float = 1.0

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_int,
-                   check_positive, params_meta)
+                   check_positive, check_resolution, params_meta)
 from .lattice import LATTICES, make_lattice
 
 MIN_PRESSURE_RATIO = 1.0e5
@@ -43,7 +43,7 @@ class Sedov(Generator):
     def build(self, params: SedovParams) -> ICData:
         p = params
         check_choice("lattice", p.lattice, LATTICES)
-        check_int("nx", p.nx, minimum=2)
+        check_resolution("nx", p.nx, p.neighbours)
         check_int("n_hot", p.n_hot, minimum=1)
         for key in ("rho", "energy", "neighbours"):
             check_positive(key, getattr(p, key))

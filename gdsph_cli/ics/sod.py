@@ -19,7 +19,7 @@ from typing import Literal
 import numpy as np
 
 from .base import (Generator, ICData, assemble, check_choice, check_gamma, check_int,
-                   check_positive, internal_energy, params_meta)
+                   check_positive, check_resolution, internal_energy, params_meta)
 from .lattice import LATTICES, lattice_block, nominal_spacing
 
 LENGTH_LEFT = 2.0          # left state fills [0, 2), right state [2, 4)
@@ -47,7 +47,8 @@ class Sod(Generator):
     def build(self, params: SodParams) -> ICData:
         p = params
         check_choice("lattice", p.lattice, LATTICES)
-        check_int("nx", p.nx, minimum=2, multiple_of=2, why="the right half has nx/2")
+        check_resolution("nx", p.nx, p.neighbours, across="the left state", multiple_of=2,
+                         note="the right half has nx/2")
         mult = 4 if p.lattice == "hcp" else 2
         why = f"the right {p.lattice} lattice has half as many, and must be periodic"
         check_int("ny_left", p.ny_left, minimum=mult, multiple_of=mult, why=why)
