@@ -37,7 +37,91 @@ def cli() -> None:
     """
 
 
-@cli.command("ic")
+class _ICCommand(click.Command):
+    """`gdsph ic NAME --help` also lists generator NAME's parameters with their defaults."""
+    _VALUED = ("-o", "--output", "--nx", "--set")
+
+    def parse_args(self, ctx, args):
+        rest = iter(args)
+        for a in rest:                     # NAME: the first word that is not an option's value
+            if a in self._VALUED:
+                next(rest, None)
+            elif not a.startswith("-"):
+                ctx.meta["gdsph_ic_name"] = a
+                break
+        return super().parse_args(ctx, args)
+
+    def format_help(self, ctx, formatter):
+        super().format_help(ctx, formatter)
+        name = ctx.meta.get("gdsph_ic_name")
+        if name is None:
+            formatter.write_paragraph()
+            formatter.write_text("`gdsph ic NAME --help` lists the parameters of generator NAME "
+                                 "with their defaults; `gdsph list` shows every NAME.")
+            return
+        _generator_help(name, formatter)
+
+
+def _generator_help(name: str, formatter) -> None:
+    """Generator NAME's parameters (default, type, meaning) and what the scenes set."""
+    from . import config as C
+    from .ics import get_generator
+    from .ics.base import param_docs
+    formatter.write_paragraph()
+    try:
+        gen = get_generator(name)
+    except InputError as e:
+        formatter.write_text(f"{name}: {e}; `gdsph list` shows them all")
+        return
+    names, tps, defaults = C.generator_fields(gen)
+    docs = param_docs(gen.Params)
+    follows = {"gamma": "follows eos.gamma unless set",
+               "neighbours": "follows sph.neighbours unless set"}
+    rows = []
+    for k in names:
+        what = "; ".join(x for x in (docs.get(k, ""), follows.get(k, "")) if x)
+        typ = C.describe_type(tps[k])
+        rows.append((k, f"default {_show_value(defaults[k])} ({typ})" + (f": {what}" if what else "")))
+    with formatter.section(f"Parameters of generator {name!r}"):
+        formatter.write_text(f"{gen.summary}. Set them with --nx N or --set KEY=VALUE here, "
+                             "as keys of ic: in a scene, or with gdsph run --set ic.KEY=VALUE.")
+        formatter.write_dl(rows)
+    scenes = []
+    for scene, path, _ in _scenes():
+        try:
+            ic = (C.read_yaml(path) or {}).get("ic") or {}
+        except (InputError, AttributeError):
+            continue
+        if ic.get("generator") != name:
+            continue
+        diff = [f"{k}: {_show_value(v)}" for k, v in ic.items()
+                if k in defaults and k not in ("generator",) and not _same_value(v, defaults[k])]
+        scenes.append((scene, "sets " + ", ".join(diff) if diff else "uses the defaults"))
+    if scenes:
+        with formatter.section("Scenes with this generator (gdsph run params/SCENE.yaml)"):
+            formatter.write_dl(scenes)
+
+
+def _show_value(v) -> str:
+    if isinstance(v, tuple):
+        v = list(v)
+    if isinstance(v, float):
+        return f"{v:.10g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_show_value(x) for x in v) + "]"
+    return "null" if v is None else str(v).lower() if isinstance(v, bool) else str(v)
+
+
+def _same_value(a, b) -> bool:
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same_value(x, y) for x, y in zip(a, b))
+    try:
+        return a == b or abs(float(a) - float(b)) <= 1e-12 * max(abs(float(b)), 1.0)
+    except (TypeError, ValueError):
+        return False
+
+
+@cli.command("ic", cls=_ICCommand)
 @click.argument("name", metavar="NAME")
 @click.option("-o", "--output", "output", metavar="FILE", default=None,
               help="IC file to write (HDF5). Default: NAME.h5 in the current directory.")
@@ -86,20 +170,48 @@ def ic_command(name: str, output: str | None, nx: int | None, sets: tuple[str, .
 @click.option("-o", "--outdir", default=None, metavar="OUTDIR",
               help="Output directory (snapshots, checkpoints, log.csv, used_params.yaml). "
                    "Default: output.dir of the parameter file.")
+@click.option("--ic", "ic_file", default=None, metavar="FILE",
+              help="Initial conditions from FILE (written by `gdsph ic`, or a snapshot) instead "
+                   "of the scene's generator, whose options are then dropped; the same as "
+                   "--set ic.file=FILE.")
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--overwrite", is_flag=True,
+              help="Replace the run already in the output directory (its log.csv, snapshots, "
+                   "checkpoints, used_params.yaml, STOP). Without it such a directory is refused.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress output, only errors.")
-def run_command(params: str, outdir: str | None, sets: tuple[str, ...], quiet: bool) -> None:
-    """Run the simulation described by PARAMS.yaml."""
+def run_command(params: str, outdir: str | None, ic_file: str | None, sets: tuple[str, ...],
+                overwrite: bool, quiet: bool) -> None:
+    """Run the simulation described by PARAMS.yaml.
+
+    Exit status: 0 at time.t_end or time.max_steps; 1 a failed step, 2 bad input; after the
+    checkpoint of an early stop 3 (a STOP file), 130 (Ctrl-C), 143 (SIGTERM).
+    """
     import dataclasses
+    import json
 
     from . import config as C
 
-    cfg = C.load_config(params, list(sets))
+    overrides = list(sets)
+    if ic_file is not None:   # first: a later --set ic.seed=... still applies
+        if not os.path.isfile(ic_file):
+            raise InputError(f"--ic {ic_file}: " + ("is a directory, expected an IC file"
+                                                    if os.path.isdir(ic_file) else "file not found"))
+        overrides.insert(0, "ic.file=" + json.dumps(os.path.abspath(ic_file)))
+    cfg = C.load_config(params, overrides)
     if outdir is not None:   # -o wins over output.dir, and used_params.yaml records it
         cfg = dataclasses.replace(cfg, output=dataclasses.replace(cfg.output, dir=outdir))
 
     from . import driver
-    sys.exit(driver.run(cfg, source=params, outdir=outdir, quiet=quiet))
+    try:
+        status = driver.run(cfg, source=params, outdir=outdir, quiet=quiet, overwrite=overwrite)
+    except InputError as e:    # the generator's checks name only "ic.<key>": add where it came from
+        key = str(e).split(":", 1)[0]
+        if cfg.ic.generator is not None and key.startswith("ic.") \
+                and key[3:].split("[")[0] in cfg.ic.options:
+            labels = {C.parse_override(o)[0]: "--set" for o in sets}
+            raise InputError(f"{labels.get(key, params)}: {e}") from None
+        raise
+    sys.exit(status)
 
 
 @cli.command("restart")
@@ -314,8 +426,11 @@ def main(argv: list[str] | None = None) -> None:
         if rank == 0:
             _fail(str(e), code)
         sys.exit(code)
-    except (KeyboardInterrupt, click.exceptions.Abort):
-        click.echo("gdsph: interrupted", err=True)
+    except (KeyboardInterrupt, click.exceptions.Abort) as e:
+        # a run stopped by SIGINT (driver: after its checkpoint) or a ^C anywhere else
+        if _mpi_rank_size()[0] == 0:
+            detail = " ".join(str(e).split()) if isinstance(e, KeyboardInterrupt) else ""
+            click.echo("gdsph: interrupted" + (f": {detail}" if detail else ""), err=True)
         sys.exit(130)
     except click.UsageError as e:
         if type(e).__name__ == "NoArgsIsHelpError" and e.ctx is not None:   # bare `gdsph`

@@ -237,8 +237,8 @@ def fake_driver(monkeypatch):
     calls = {}
     mod = types.ModuleType("gdsph_cli.driver")
 
-    def run(cfg, *, source, outdir, quiet):
-        calls["run"] = dict(cfg=cfg, source=source, outdir=outdir, quiet=quiet)
+    def run(cfg, *, source, outdir, quiet, overwrite=False):
+        calls["run"] = dict(cfg=cfg, source=source, outdir=outdir, quiet=quiet, overwrite=overwrite)
         return calls.get("status", 0)
 
     def restart(path, overrides, quiet):
