@@ -77,7 +77,7 @@ def test_signal_or_stop_file_checkpoints_and_stops(tmp_path, how):
         (out / "STOP").write_text("")
     rc = proc.wait(timeout=120)
     err = proc.stderr.read()
-    assert rc == 0, err
+    assert rc == (143 if how == "SIGTERM" else 3), err     # stopped early: README "Using it"
     assert "Traceback" not in err
     cks = sorted(out.glob("checkpoint_*.h5"))
     ck = read_checkpoint(str(cks[-1]))

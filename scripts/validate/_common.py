@@ -53,7 +53,7 @@ def run_case(cfg, name: str, outdir: Path, reuse: bool = False) -> RunResult:
         for old in outdir.glob("snapshot_*.h5"):
             old.unlink()
         c0 = time.process_time()
-        driver.run(cfg, outdir=str(outdir), quiet=True)
+        driver.run(cfg, outdir=str(outdir), quiet=True, overwrite=True)
         done.write_text(json.dumps({"cpu_s": time.process_time() - c0}))
     rows = read_log(str(outdir / "log.csv"))
     return RunResult(name=name, outdir=outdir, cpu_s=json.loads(done.read_text())["cpu_s"],

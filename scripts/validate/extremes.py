@@ -122,7 +122,7 @@ def run(d: dict, outdir: Path) -> dict:
     c0 = time.process_time()
     failed = None
     try:
-        rc = driver.run(cfg, outdir=str(outdir), quiet=True)
+        rc = driver.run(cfg, outdir=str(outdir), quiet=True, overwrite=True)
         if rc != 0:
             failed = f"driver.run returned {rc}"
     except SimulationError as exc:
