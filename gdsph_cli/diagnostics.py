@@ -10,7 +10,7 @@ from .errors import SimulationError
 EVOLVED = ("pos", "vel", "u", "h", "rho", "acc", "udot", "alpha", "B", "psi_ch")
 
 
-KEYS = ("E_kin", "E_therm", "E_mag", "E_pot", "px", "py", "pz", "Lx", "Ly", "Lz",
+KEYS = ("E_kin", "E_therm", "E_mag", "E_pot", "E_psi", "px", "py", "pz", "Lx", "Ly", "Lz",
         "divB_sum", "n")
 
 
@@ -42,13 +42,19 @@ def _local_sums(parts) -> dict:
     if parts.has("B"):
         B = parts.B[:n]
         emag = 0.5 * float(np.sum(m * np.einsum("ij,ij->i", B, B) / parts.rho[:n]))
+    # energy held in the cleaning field (Tricco & Price 2012): the hyperbolic terms move
+    # energy between E_mag and E_psi, only the damping removes it (physics.md 7, 10)
+    epsi = 0.0
+    if parts.has("psi_ch"):
+        q = parts.psi_ch[:n]
+        epsi = 0.5 * float(np.sum(m * q * q / parts.rho[:n]))
     dsum = dmax = 0.0
     if parts.has("divB_err") and n:
         e = parts.divB_err[:n]
         dsum, dmax = float(e.sum()), float(e.max())
     return {
         "divB_sum": dsum, "divB_max": dmax, "n": float(n),
-        "E_kin": ekin, "E_therm": eth, "E_mag": emag, "E_pot": 0.0,
+        "E_kin": ekin, "E_therm": eth, "E_mag": emag, "E_pot": 0.0, "E_psi": epsi,
         "px": float(mom[0]), "py": float(mom[1]), "pz": float(mom[2]),
         "Lx": float(L[0]), "Ly": float(L[1]), "Lz": float(L[2]),
     }

@@ -89,14 +89,21 @@ def _mhd_fields(p):
     return out
 
 
-# Energy-budget rates (sum over this rank's particles), integrated by the trapezoid over a
-# step: name -> solver attribute holding the step's integral (sign: energy gained)
-_BUDGET = (("dEclean", "clean_removed_step", -1.0),    # field energy the cleaning removes
-           ("dEtens", "tensile_work_step", 1.0))       # work of the tensile correction
+# The energy budget of a step (physics.md 10): E_tot + E_psi + E_clean - W_tensile is constant
+# up to the time-integration error. E_clean is what the psi damping removed, by the trapezoid
+# of its rate over the step; W_tensile the work of the (non-conservative) tensile correction,
+# booked with the velocity the kicks use, v^{n+1/2}: the kinetic energy changes over a KDK
+# step by dt/2 sum m v^{n+1/2} . (a^n + a^{n+1}) exactly (up to the dt^2 (a^{n+1}^2 - a^n^2)
+# term), so that is the work of each part of a.
+def _clean_rate(p, n) -> float:
+    return float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
 
 
-def _budget_rates(p, n) -> list[float]:
-    return [float(p.arrays[name][:n].sum()) if p.has(name) else 0.0 for name, _, _ in _BUDGET]
+def _tensile_power(p, n) -> float:
+    """sum m v . a_tensile with the current velocity (v^{n+1/2} inside a step)."""
+    if not p.has("acc_tens"):
+        return 0.0
+    return float(np.einsum("i,ij,ij->", p.mass[:n], p.vel[:n], p.acc_tens[:n]))
 
 
 def global_dt(parts, dt_max=None) -> float:
@@ -122,12 +129,13 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
     evolve_u = solver.eos.evolves_u
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
-    rates0 = _budget_rates(p, n)
+    clean0 = _clean_rate(p, n)
     # kicked part of every rate (total minus the ideal part at v^{n-1/2}), before the old
     # end of the trapezoid is recomputed
     fields = _drifted_fields(p, evolve_u)
     kicked = {x: p.arrays[xd][:n] - p.arrays[xi][:n] for x, _, xd, xi in fields}
     kick(p.vel, p.u, p.acc, p.udot, half, idx, False)
+    tens0 = _tensile_power(p, n)          # v^{n+1/2} . a_T^n
     predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, False)
     solver.ideal_rates(idx)
     for x, xp, xd, xi in fields:
@@ -145,15 +153,16 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
     solver.compute_rates(t_new, sort=sort)
     p = solver.parts            # arrays may have been re-ordered / re-allocated
     idx = np.arange(p.n_local, dtype=np.int64)
-    kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
     n = p.n_local
+    tens1 = _tensile_power(p, n)          # v^{n+1/2} . a_T^{n+1}, before the closing kick
+    kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
     p.vpred[:n] = p.vel[:n]
     p.upred[:n] = p.u[:n]
     for x, xp, xd in _mhd_fields(p):
         kick_field(p.arrays[x], p.arrays[xd], half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
-    for (_, attr, sign), r0, r1 in zip(_BUDGET, rates0, _budget_rates(p, n)):
-        setattr(solver, attr, sign * half * (r0 + r1))
+    solver.clean_removed_step = half * (clean0 + _clean_rate(p, n))
+    solver.tensile_work_step = half * (tens0 + tens1)
     return t_new
 
 

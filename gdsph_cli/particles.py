@@ -75,8 +75,10 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("psi_ch_pred", 1, F8, "cleaning", True, "predicted psi / c_h"),
     FieldSpec("dpsi_ch", 1, F8, "cleaning", False, "d(psi/c_h)/dt"),
     FieldSpec("psi", 1, F8, "cleaning", False, "psi = c_h (psi/c_h), for output"),
-    FieldSpec("dEclean", 1, F8, "cleaning", False, "m B.(dB/dt)_clean / rho: field energy rate of the cleaning"),
-    FieldSpec("dEtens", 1, F8, "tensile", False, "m v.(dv/dt)_tensile: work rate of the tensile correction"),
+    FieldSpec("dEclean", 1, F8, "cleaning", False,
+              "m sigma_c c_h (psi/c_h)^2 / (rho h): rate at which the psi damping removes energy"),
+    FieldSpec("acc_tens", 3, F8, "tensile", False,
+              "-Bhat B (div B)^sym / rho: the tensile correction's share of dv/dt (physics.md 5.3)"),
 )
 
 FIELD_BY_NAME = {f.name: f for f in FIELDS}

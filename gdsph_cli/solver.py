@@ -240,7 +240,7 @@ class Solver:
                    t.courant, t.eta_diff,
                    p.acc, p.udot, p.dt, self._arr("dBdt", True), self._arr("dpsi_ch"),
                    self._arr("divB"), self._arr("J"), self._arr("divB_err"),
-                   self._arr("a0", True), self._arr("dEclean"), self._arr("dEtens"),
+                   self._arr("a0", True), self._arr("dEclean"), self._arr("acc_tens", True),
                    p.udot_id, self._arr("dBdt_id", True), self.scratch.f, self.scratch.i)
         if not self.eos.evolves_u:
             p.udot[:] = 0.0

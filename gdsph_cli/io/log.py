@@ -16,8 +16,9 @@ from .atomic import atomic_path
 COLUMNS: tuple[str, ...] = (
     "time", "step", "dt", "n_active", "E_kin", "E_therm", "E_mag", "E_pot", "E_tot",
     "px", "py", "pz", "Lx", "Ly", "Lz", "divB_mean", "divB_max", "wall_s", "updates_per_s",
-    "E_clean",          # magnetic energy removed by divergence cleaning so far (issue 4)
+    "E_clean",          # energy the psi damping has removed so far (physics.md 10)
     "W_tensile",        # work done by the (non-conservative) tensile correction so far
+    "E_psi",            # energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)
 )
 INT_COLUMNS = frozenset({"step", "n_active"})
 HEADER = ",".join(COLUMNS) + "\n"

@@ -76,7 +76,7 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                do_turb, C_turb, Dturb, do_shock,
                do_mhd, B, ec_ind, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
                courant, eta_diff,
-               acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, dEtens,
+               acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, acc_tens,
                udot_id, dBdt_id, scratch_f, scratch_i):
     nleaf = pstart.shape[0] - 1
     fcour = 1.25 * courant   # GASOLINE dtFacCourant = 1.25 eta_C (physics.md 9.2)
@@ -241,9 +241,11 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                     i0x -= bhat * Bax * tdiv
                     i0y -= bhat * Bay * tdiv
                     i0z -= bhat * Baz * tdiv
-                    # its work on the kinetic energy: the correction is not conservative
-                    # (paper sect. 2.3), so the energy budget books it separately
-                    dEtens[a] = -mass[a] * bhat * tdiv * (va0 * Bax + va1 * Bay + va2 * Baz)
+                    # kept apart: the correction is not conservative (paper sect. 2.3), and
+                    # the energy budget books its work with the kick's v^{n+1/2} (integrate.py)
+                    acc_tens[a, 0] = -bhat * Bax * tdiv
+                    acc_tens[a, 1] = -bhat * Bay * tdiv
+                    acc_tens[a, 2] = -bhat * Baz * tdiv
                 a0[a, 0] = i0x
                 a0[a, 1] = i0y
                 a0[a, 2] = i0z
@@ -261,9 +263,10 @@ def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, 
                     dBdt[a, 1] += kby
                     dBdt[a, 2] += kbz
                     dpsi[a] = dps + psi_decay(sigma_c, cha, psicha, ha)
-                    # rate of change of m B^2/(2 rho) by the cleaning term: the energy the
-                    # cleaning takes out of the field (not given back as heat, paper 2.4)
-                    dEclean[a] = mass[a] * (Bax * kbx + Bay * kby + Baz * kbz) / rhoa
+                    # the hyperbolic terms move energy between E_mag and E_psi = sum m
+                    # (psi/c_h)^2 / (2 rho) and conserve their sum; only the damping removes
+                    # it, at this rate (not given back as heat, paper sect. 2.4)
+                    dEclean[a] = mass[a] * sigma_c * cha * psicha * psicha / (rhoa * ha)
                     vsmax = max(vsmax, 2.0 * cha)       # cleaning time-step (physics.md 9.2)
             acc[a, 0] = ax
             acc[a, 1] = ay
