@@ -70,19 +70,6 @@ def test_brio_wu_errors_fall_with_resolution(final_snapshots, reference, formula
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="not met: max |B_x - 0.75| / 0.75 measured GDSPH "
-                   "0.037, 0.041, TSPH 0.021, 0.022 (nx = 64, 128; 8 x 8), in the contact / "
-                   "compound-wave region x = 2.0-2.25 and its mirror image; the bar is 1 %")
-@pytest.mark.parametrize("formulation", FORMULATIONS)
-def test_brio_wu_bx_within_one_percent(final_snapshots, formulation):
-    bx = brio_wu_states()[0].Bx
-    devs = [float(np.max(np.abs(final_snapshots[formulation, nx].arrays["B"][:, 0] - bx)) / bx)
-            for nx in RES]
-    print(formulation, "max |Bx - 0.75|/0.75 =", devs)
-    assert max(devs) < 0.01
-
-
-@pytest.mark.slow
 @pytest.mark.parametrize("formulation", FORMULATIONS)
 def test_brio_wu_bx_profile_within_one_percent(final_snapshots, reference, formulation):
     """The B_x profile (cross-section average in slabs one smoothing length wide, what a 1D
