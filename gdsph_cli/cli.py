@@ -7,6 +7,7 @@ and usage errors exit 2, a failed run 1, Ctrl-C 130 (design.md, errors.py).
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from importlib import resources
@@ -17,6 +18,19 @@ from .errors import InputError, SimulationError
 
 SET_HELP = ("Override one parameter, 'dotted.key=value' (value read as YAML, so numbers, "
             "true/false and null work), e.g. --set sph.kernel=cubic. Repeatable.")
+
+
+class _Interrupted(Exception):
+    """A run stopped by SIGINT after its checkpoint (the driver's KeyboardInterrupt), past
+    click, which would turn it into Abort and print an empty line first."""
+
+
+@contextlib.contextmanager
+def _interrupt_as_one_line():
+    try:
+        yield
+    except KeyboardInterrupt as e:
+        raise _Interrupted(" ".join(str(e).split())) from None
 
 
 def _require_file(path: str) -> None:
@@ -203,7 +217,9 @@ def run_command(params: str, outdir: str | None, ic_file: str | None, sets: tupl
 
     from . import driver
     try:
-        status = driver.run(cfg, source=params, outdir=outdir, quiet=quiet, overwrite=overwrite)
+        with _interrupt_as_one_line():
+            status = driver.run(cfg, source=params, outdir=outdir, quiet=quiet,
+                                overwrite=overwrite)
     except InputError as e:    # the generator's checks name only "ic.<key>": add where it came from
         key = str(e).split(":", 1)[0]
         if cfg.ic.generator is not None and key.startswith("ic.") \
@@ -228,7 +244,9 @@ def restart_command(checkpoint: str, sets: tuple[str, ...], quiet: bool) -> None
         C.parse_override(s)
 
     from . import driver
-    sys.exit(driver.restart(checkpoint, list(sets), quiet=quiet))
+    with _interrupt_as_one_line():
+        status = driver.restart(checkpoint, list(sets), quiet=quiet)
+    sys.exit(status)
 
 
 @cli.command("info")
@@ -426,10 +444,10 @@ def main(argv: list[str] | None = None) -> None:
         if rank == 0:
             _fail(str(e), code)
         sys.exit(code)
-    except (KeyboardInterrupt, click.exceptions.Abort) as e:
-        # a run stopped by SIGINT (driver: after its checkpoint) or a ^C anywhere else
+    except (_Interrupted, KeyboardInterrupt, click.exceptions.Abort) as e:
+        # a run stopped by SIGINT (the driver, after its checkpoint) or a ^C anywhere else
         if _mpi_rank_size()[0] == 0:
-            detail = " ".join(str(e).split()) if isinstance(e, KeyboardInterrupt) else ""
+            detail = str(e) if isinstance(e, _Interrupted) else ""
             click.echo("gdsph: interrupted" + (f": {detail}" if detail else ""), err=True)
         sys.exit(130)
     except click.UsageError as e:
