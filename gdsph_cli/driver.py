@@ -140,15 +140,29 @@ class Run:
                 out[k] = g
         return out if self.root else None
 
+    def snapshot_arrays(self, arrays=None) -> dict:
+        """The local arrays a snapshot holds (output.fields; io/fields.py): the physical fields
+        by default, with psi in its physical form c_h (psi/c_h) of the synchronised state."""
+        from .io.fields import select
+        live = arrays is None       # a failure dump passes the backup, whose order may differ
+        arrays = self.parts.local_arrays() if live else arrays
+        out = {k: arrays[k] for k in select(self.cfg.output.fields, arrays)}
+        n = self.parts.n_local
+        if live and "psi" in out and len(self.solver.ch) >= n:
+            out["psi"] = self.solver.ch[:n] * arrays["psi_ch"]
+        return out
+
     def write_snapshot(self, arrays=None, time=None):
         from .io.snapshot import snapshot_path, write_snapshot
         s = self.state
         path = snapshot_path(self.outdir, s["snap_no"])
-        data = self.gathered(arrays)
+        data = self.gathered(self.snapshot_arrays(arrays))
         if self.root:
+            o = self.cfg.output
             write_snapshot(path, data, time=s["time"] if time is None else time, box=self.box,
                            periodic=self.periodic, cfg=self.cfg_dict(), units=self.cfg.units,
-                           extra_header={"gdsph_step": s["step"]})
+                           extra_header={"gdsph_step": s["step"]}, precision=o.precision,
+                           compression=o.compression)
         s["snap_no"] += 1
         return path
 
@@ -270,9 +284,14 @@ class Run:
         return self.state["next_snap_t"]
 
     def execute(self) -> int:
+        from .io.fields import missing
         from .io.log import LogWriter
         cfg = self.cfg
         s = self.state
+        lacking = missing(cfg.output.fields, list(self.parts.arrays))
+        if lacking:
+            raise InputError(f"output.fields: {', '.join(lacking)} not computed in this run (the "
+                             f"physics that makes it is off); remove it or turn that physics on")
         set_threads(cfg, self.comm)
         log = None
         if self.root:
@@ -434,7 +453,7 @@ def kernel_cache_cold() -> bool:
         [os.path.join(os.path.dirname(os.path.abspath(__file__)), "sph", "__pycache__")]
     for d in dirs:
         for _, _, files in os.walk(d):
-            if any(f.startswith("forces.") and f.endswith(".nbi") for f in files):
+            if any(f.startswith("forces.force_pass-") and f.endswith(".nbi") for f in files):
                 return False
     return True
 
