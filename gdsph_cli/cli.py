@@ -356,7 +356,8 @@ def render_command(snapshot: str, field: str, slice_: str | None, project: str |
             else f"--project {project!r}: expected an axis, x, y or z"
         raise InputError(opt) from None
 
-    snap = read_snapshot(snapshot)
+    # read only the arrays the picture needs (a snapshot of 10^7 particles holds ~1 GB)
+    snap = read_snapshot(snapshot, fields=F.get_field(field).needs + ("rho",))
     if value is not None and not (0.0 <= value <= snap.box[normal]):
         raise InputError(f"--slice {slice_}: outside the box, {axis_name} from 0 to {snap.box[normal]:g}")
     spec_f = F.get_field(field, snap)

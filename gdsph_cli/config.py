@@ -21,7 +21,7 @@ import re
 import types
 import typing
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any, Mapping, Optional, Sequence, Union
 
 import yaml
 
@@ -113,6 +113,11 @@ class OutputConfig:
     snapshot_dt: Optional[float] = None
     checkpoint_dt: Optional[float] = None
     checkpoint_wall_minutes: float = 30.0
+    # snapshot datasets: null = the physical fields (io/fields.py DEFAULT), "all" = every array of
+    # the run, or a list editing the default: "DivB" adds, "-ArtificialViscosity" removes
+    fields: Union[str, list[str], None] = None
+    precision: str = "double"           # snapshots only; "single" halves them (GIZMO's default)
+    compression: Optional[str] = None   # gzip or lzf (with shuffle); off: see docs/bench.md
 
 
 @dataclass
@@ -227,6 +232,8 @@ RULES: dict[str, Range | Choice] = {
     "output.snapshot_dt": POSITIVE,
     "output.checkpoint_dt": POSITIVE,
     "output.checkpoint_wall_minutes": POSITIVE,
+    "output.precision": Choice(("double", "single")),
+    "output.compression": Choice(("gzip", "lzf")),
     "units.length_cm": POSITIVE,
     "units.mass_g": POSITIVE,
     "units.time_s": POSITIVE,
@@ -652,6 +659,10 @@ def _build(d, ctx: _Ctx) -> Config:
                                                f"got {v.alpha_min:g}")
     if not built["output"].dir:
         raise ctx.error("output.dir", "expected a non-empty directory name")
+    from .io.fields import check_spec
+    why = check_spec(built["output"].fields)
+    if why:
+        raise ctx.error("output.fields", f"expected {why}")
     eos_gamma_given = "gamma" in raws["eos"]
     ic = _build_ic(ctx, raws["ic"], built["eos"], eos_gamma_given, built["sph"])
     if "gamma" in ic.options and "gamma" in raws["ic"] and not eos_gamma_given:

@@ -142,14 +142,15 @@ class Run:
 
     def snapshot_arrays(self, arrays=None) -> dict:
         """The local arrays a snapshot holds (output.fields; io/fields.py): the physical fields
-        by default, with psi in its physical form c_h (psi/c_h) of the synchronised state."""
+        by default, with psi in its physical form c_h (psi/c_h), c_h = f_clean sqrt(c_s^2 +
+        B^2/rho) of the written state (physics.md 7)."""
         from .io.fields import select
-        live = arrays is None       # a failure dump passes the backup, whose order may differ
-        arrays = self.parts.local_arrays() if live else arrays
+        arrays = self.parts.local_arrays() if arrays is None else arrays
         out = {k: arrays[k] for k in select(self.cfg.output.fields, arrays)}
-        n = self.parts.n_local
-        if live and "psi" in out and len(self.solver.ch) >= n:
-            out["psi"] = self.solver.ch[:n] * arrays["psi_ch"]
+        if "psi" in out:
+            a = arrays
+            vf2 = a["cs"] ** 2 + np.einsum("ij,ij->i", a["B"], a["B"]) / a["rho"]
+            out["psi"] = self.cfg.mhd.clean_factor * np.sqrt(vf2) * a["psi_ch"]
         return out
 
     def write_snapshot(self, arrays=None, time=None):

@@ -21,11 +21,34 @@ def _fmt(x) -> str:
     return "[" + ", ".join(_fmt(v) for v in a) + "]"
 
 
-def _fields(group: h5py.Group) -> list[str]:
+# magnetic datasets: powers of (gauss, cm/s, cm) of one code unit (mu0 = 1, physics.md 1)
+_MAGNETIC = {"MagneticField": (1, 0, 0), "Psi": (1, 1, 0), "CurrentDensity": (1, 0, -1),
+             "DivergenceOfMagneticField": (1, 0, -1)}
+
+
+def _unit(name: str, d: h5py.Dataset, units) -> str:
+    """'x FACTOR [cgs unit]': what one code unit of the dataset is, from its attributes (or,
+    for magnetic fields, which GADGET readers do not convert, from /Units)."""
+    if "CGSConversionFactor" in d.attrs:
+        desc = h5util.decode_attr(d.attrs.get("VarDescription", ""))
+        cgs = desc[desc.rfind("[") + 1:desc.rfind("]")] if "[" in desc else ""
+        return f"x {float(d.attrs['CGSConversionFactor']):.6g} [{cgs}]" if cgs else "dimensionless"
+    if name in _MAGNETIC and units is not None and "UnitMagneticField_in_gauss" in units:
+        g, v, l = _MAGNETIC[name]
+        f = (float(units["UnitMagneticField_in_gauss"]) ** g
+             * float(units.get("UnitVelocity_in_cm_per_s", 1.0)) ** v
+             * float(units.get("UnitLength_in_cm", 1.0)) ** l)
+        parts = [s if p == 1 else f"{s}^{p}" for s, p in (("G", g), ("cm s^-1", v), ("cm", l)) if p]
+        return f"x {f:.6g} [{' '.join(parts)}]"
+    return ""
+
+
+def _fields(group: h5py.Group, units=None) -> list[str]:
     out = []
     for name, d in group.items():
         if isinstance(d, h5py.Dataset):
-            out.append(f"  {name:<22s} {str(d.shape):<14s} {d.dtype}")
+            u = _unit(name, d, units) if units is not None else ""
+            out.append(f"  {name:<26s} {str(d.shape):<14s} {str(d.dtype):<8s} {u}".rstrip())
     return out
 
 
@@ -72,7 +95,8 @@ def _snapshot(f: h5py.File, path: str) -> list[str]:
         lines.append("units: " + ", ".join(f"{k}={_fmt(u[k])}" for k in
                                            ("UnitLength_in_cm", "UnitMass_in_g", "UnitVelocity_in_cm_per_s") if k in u))
     if PART in f:
-        lines += ["fields:"] + _fields(f[PART])
+        u = dict(f["Units"].attrs) if "Units" in f else {}
+        lines += ["fields (one code unit in cgs):"] + _fields(f[PART], u)
     if IC_GROUP in f and len(f[IC_GROUP].attrs):
         lines.append("meta: " + ", ".join(f"{k}={_short(v)}" for k, v in h5util.read_attrs(f[IC_GROUP]).items()))
     return lines + _config(f)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Sequence
 
 import h5py
 import numpy as np
@@ -31,20 +31,15 @@ PART = "PartType0"
 GIZMO_VERSION = 2022              # GIZMO writes the year of its last commit (yt reads it as the mark)
 IC_GROUP = "gdsph_IC"
 
-# Particles name -> dataset name (docs/design.md). Arrays with other names are written as they are.
-NAME_MAP: dict[str, str] = {
-    "pos": "Coordinates", "vel": "Velocities", "mass": "Masses", "ids": "ParticleIDs",
-    "rho": "Density", "h": "SmoothingLength", "u": "InternalEnergy", "P": "Pressure",
-    "alpha": "ArtificialViscosity", "B": "MagneticField", "divB_err": "DivBError", "psi": "Psi",
-    "J": "CurrentDensity",
-}
-DATASET_MAP: dict[str, str] = {v: k for k, v in NAME_MAP.items()}
+# Particles name <-> dataset name (io/fields.py). Arrays with other names are written as they are.
+from .fields import DATASET_MAP, NAME_MAP  # noqa: E402
 REQUIRED = ("pos", "vel", "mass", "ids", "u", "h")          # what an IC file must hold
 
 # Dimensions (powers of length, mass, time) for the EAGLE-style unit attributes pynbody parses.
 _DIMS: dict[str, tuple[float, float, float]] = {
     "pos": (1, 0, 0), "vel": (1, 0, -1), "mass": (0, 1, 0), "rho": (-3, 1, 0), "h": (1, 0, 0),
     "u": (2, 0, -2), "P": (-1, 1, -2), "alpha": (0, 0, 0), "divB_err": (0, 0, 0), "ids": (0, 0, 0),
+    "phi": (2, 0, -2), "cs": (1, 0, -1),
 }
 # B (Gauss = sqrt(4 pi P_unit) B_code) has no U_* spelling pynbody would convert consistently, so
 # MagneticField, Psi and unmapped arrays carry no unit attributes.
@@ -52,8 +47,11 @@ _DESCRIPTION = {
     "pos": "Coordinates", "vel": "Velocities", "mass": "Particle mass", "rho": "Density",
     "h": "Kernel support radius 2h", "u": "Specific internal energy", "P": "Pressure",
     "alpha": "Artificial viscosity coefficient", "divB_err": "h |div B| / |B|",
-    "ids": "Particle ID, unique and persistent",
+    "ids": "Particle ID, unique and persistent", "phi": "Gravitational potential per unit mass",
+    "cs": "Sound speed",
 }
+PRECISIONS = ("double", "single")
+COMPRESSIONS = ("gzip", "lzf")
 _GYR_S = 1.0e9 * 365.25 * 86400.0  # Julian year, as pynbody's "yr"
 
 
@@ -137,16 +135,17 @@ def yt_load(path: str):
 
 # ---------------------------------------------------------------------------
 # writing
-def _dataset_array(name: str, a) -> np.ndarray:
+def _dataset_array(name: str, a, single: bool = False) -> np.ndarray:
     a = np.asarray(a)
     if name == "h":
         a = 2.0 * a                                  # support radius
     if a.dtype.kind == "f":
-        a = a.astype(np.float64, copy=False)
+        a = a.astype(np.float32 if single else np.float64, copy=False)
     return np.ascontiguousarray(a)
 
 
-def _header(n: int, time: float, box: np.ndarray, periodic: np.ndarray, units: Units) -> dict:
+def _header(n: int, time: float, box: np.ndarray, periodic: np.ndarray, units: Units,
+            single: bool = False) -> dict:
     u = units.attrs()
     return {
         "NumPart_ThisFile": np.array([n, 0, 0, 0, 0, 0], dtype=np.int64),
@@ -160,7 +159,7 @@ def _header(n: int, time: float, box: np.ndarray, periodic: np.ndarray, units: U
         "Omega0": np.float64(0.0), "OmegaLambda": np.float64(0.0), "HubbleParam": np.float64(1.0),
         "ComovingIntegrationOn": np.int32(0),
         "Flag_Sfr": np.int32(0), "Flag_Cooling": np.int32(0), "Flag_StellarAge": np.int32(0),
-        "Flag_Metals": np.int32(0), "Flag_Feedback": np.int32(0), "Flag_DoublePrecision": np.int32(1),
+        "Flag_Metals": np.int32(0), "Flag_Feedback": np.int32(0), "Flag_DoublePrecision": np.int32(0 if single else 1),
         "GIZMO_version": np.int32(GIZMO_VERSION),
         # GIZMO puts its units in the Header too (pynbody's GIZMO reader looks there)
         "UnitLength_In_CGS": np.float64(u["UnitLength_in_cm"]),
@@ -174,7 +173,15 @@ def _header(n: int, time: float, box: np.ndarray, periodic: np.ndarray, units: U
 
 
 def _write(path: str, arrays: dict, *, time: float, box, periodic, cfg: dict | None, units,
-           extra_header: dict, kind: str, meta: dict | None) -> None:
+           extra_header: dict, kind: str, meta: dict | None, precision: str = "double",
+           compression: str | None = None) -> None:
+    if precision not in PRECISIONS:
+        raise ValueError(f"write_snapshot: precision {precision!r}, expected one of {PRECISIONS}")
+    if compression is not None and compression not in COMPRESSIONS:
+        raise ValueError(f"write_snapshot: compression {compression!r}, expected one of {COMPRESSIONS}")
+    single = precision == "single"
+    # byte shuffle before deflate: float fields then compress ~1.5-2x better (docs/bench.md)
+    ckw = {"compression": compression, "shuffle": True} if compression else {}
     box = np.asarray(box, dtype=np.float64).reshape(3)
     periodic = np.asarray(periodic, dtype=np.bool_).reshape(3)
     units = Units.coerce(units)
@@ -184,7 +191,7 @@ def _write(path: str, arrays: dict, *, time: float, box, periodic, cfg: dict | N
     with atomic_h5(path) as f:
         f.attrs[h5util.KIND_ATTR] = kind
         hdr = f.create_group("Header")
-        for k, v in _header(n, float(time), box, periodic, units).items():
+        for k, v in _header(n, float(time), box, periodic, units, single).items():
             hdr.attrs[k] = v
         h5util.write_attrs(hdr, extra_header)
         ug = f.create_group("Units")
@@ -192,10 +199,10 @@ def _write(path: str, arrays: dict, *, time: float, box, periodic, cfg: dict | N
             ug.attrs[k] = np.float64(v)
         g = f.create_group(PART)
         for name, a in arrays.items():
-            a = _dataset_array(name, a)
+            a = _dataset_array(name, a, single)
             if len(a) != n:
                 raise ValueError(f"write_snapshot: array {name!r} has {len(a)} entries, pos has {n}")
-            dset = g.create_dataset(NAME_MAP.get(name, name), data=a)
+            dset = g.create_dataset(NAME_MAP.get(name, name), data=a, **(ckw if n else {}))
             if name in _DIMS:
                 _unit_attrs(dset, name, units)
         h5util.write_config(f, cfg)
@@ -219,14 +226,18 @@ def _unit_attrs(dset: h5py.Dataset, name: str, units: Units) -> None:
 
 
 def write_snapshot(path: str, arrays: dict, *, time: float, box, periodic, cfg: dict | None,
-                   units=None, extra_header: dict | None = None) -> None:
+                   units=None, extra_header: dict | None = None, precision: str = "double",
+                   compression: str | None = None) -> None:
     """Write ``arrays`` (Particles names, local particles only) atomically to ``path``.
 
     ``units`` is the config ``units`` section (dataclass or dict with length_cm, mass_g, time_s)
-    or None for cgs; ``extra_header`` entries become ``Header`` attributes.
+    or None for cgs; ``extra_header`` entries become ``Header`` attributes. ``precision``
+    "single" writes float fields as float32 (GIZMO's default; IDs stay 64-bit);
+    ``compression`` "gzip" or "lzf" (with the shuffle filter) or None.
     """
     _write(path, arrays, time=time, box=box, periodic=periodic, cfg=cfg, units=units,
-           extra_header=extra_header or {}, kind="snapshot", meta=None)
+           extra_header=extra_header or {}, kind="snapshot", meta=None, precision=precision,
+           compression=compression)
 
 
 def write_ic(path: str, icdata, cfg: dict | None) -> None:
@@ -239,31 +250,36 @@ def write_ic(path: str, icdata, cfg: dict | None) -> None:
 
 # ---------------------------------------------------------------------------
 # reading
-def read_snapshot(path: str) -> SnapshotData:
-    """Read a snapshot or IC file (also GIZMO/GADGET files with one gas type); InputError if unusable."""
+def read_snapshot(path: str, fields: Sequence[str] | None = None) -> SnapshotData:
+    """Read a snapshot or IC file (also GIZMO/GADGET files with one gas type); InputError if unusable.
+
+    ``fields``: read only these arrays (Particles names) besides Coordinates, SmoothingLength and
+    Masses, e.g. for a picture of one field of a large snapshot; None reads every dataset."""
     path = os.fspath(path)
     expected = "a snapshot or IC file in the GIZMO HDF5 layout"
     with h5util.open_for_reading(path, expected) as f:
         try:
-            return _read(f, path)
+            return _read(f, path, fields)
         except (OSError, KeyError, RuntimeError) as e:
             raise InputError(f"{path}: unreadable ({h5util.first_line(e)}); expected {expected}") from None
 
 
-def _read(f: h5py.File, path: str) -> SnapshotData:
+def _read(f: h5py.File, path: str, fields: Sequence[str] | None = None) -> SnapshotData:
     for grp in ("Header", PART):
         if grp not in f:
             raise InputError(f"{path}: no group '{grp}'; expected a snapshot or IC file in the GIZMO HDF5 layout")
     header = h5util.read_attrs(f["Header"])
     g = f[PART]
     arrays: dict[str, np.ndarray] = {}
+    want = None if fields is None else set(fields) | {"pos", "h", "mass"}
     for dname, d in g.items():
-        if isinstance(d, h5py.Dataset):
-            arrays[DATASET_MAP.get(dname, dname)] = d[()]
+        name = DATASET_MAP.get(dname, dname)
+        if isinstance(d, h5py.Dataset) and (want is None or name in want):
+            arrays[name] = d[()]
     mass_table = np.asarray(header.get("MassTable", np.zeros(6)), dtype=np.float64).reshape(-1)
     if "mass" not in arrays and "pos" in arrays and mass_table.size and mass_table[0] > 0:
         arrays["mass"] = np.full(len(arrays["pos"]), mass_table[0])      # GADGET: equal masses in header
-    for name in REQUIRED:
+    for name in (REQUIRED if want is None else ("pos", "h", "mass")):
         if name not in arrays:
             raise InputError(f"{path}: missing dataset '{PART}/{NAME_MAP[name]}'; an IC or snapshot file "
                              f"needs {', '.join(NAME_MAP[r] for r in REQUIRED)}")
