@@ -45,14 +45,20 @@ def budget_residual(log: dict) -> dict:
             "steps": int(log["step"][-1])}
 
 
-def run_one(scene: str, formulation: str, courant: float, rundir: str, threads: int) -> dict:
+def run_one(scene: str, formulation: str, courant: float, rundir: str, threads: int,
+            sets=(), nx=None, snapshot_dt=None) -> dict:
     d = config.read_yaml(os.path.join(PARAMS, f"{scene}.yaml"))
     for sec, kv in SCENES[scene].items():
         d.setdefault(sec, {}).update(kv)
+    if nx:
+        d["ic"]["nx"] = nx
+    d = config.apply_overrides(d, list(sets), "--set")
     d["sph"]["formulation"] = formulation
     d["time"]["courant"] = courant
-    out = os.path.join(rundir, f"{scene}_{formulation}_C{courant:g}")
-    d["output"] = {"dir": out, "snapshot_dt": None}
+    tag = "".join("_" + x.replace("=", "-") for x in sets) + (f"_nx{nx}" if nx else "")
+    out = os.path.join(rundir, f"{scene}_{formulation}_C{courant:g}{tag}")
+    d["output"] = {"dir": out, "snapshot_dt": snapshot_dt,
+                   **({"fields": "all"} if "output.fields=all" in sets else {})}
     d["parallel"] = {"threads": threads}
     cfg = config.config_from_dict(d, f"<{scene}>")
     t0 = time.process_time()
@@ -61,8 +67,39 @@ def run_one(scene: str, formulation: str, courant: float, rundir: str, threads: 
     rows = read_log(os.path.join(out, "log.csv"))
     log = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     r = budget_residual(log)
-    r.update(scene=scene, formulation=formulation, courant=courant,
+    r.update(scene=scene, formulation=formulation, courant=courant, nx=d["ic"]["nx"],
+             sets=list(sets), outdir=out,
              cpu_s=round(time.process_time() - t0, 1))
+    return r
+
+
+def explain(scene, formulation, courant, rundir, threads, sets=(), nx=None, n_snap=10) -> dict:
+    """Run with full-state snapshots and integrate the semi-discrete residual R = R_W (+ R_G)
+    of the ideal terms (gdsph_cli/analysis/energy_budget.py) over time by the trapezoid rule:
+    what the budget cannot close because E_mag's density is the summation density."""
+    from gdsph_cli.analysis.energy_budget import residual_rate
+    from gdsph_cli.io.snapshot import read_snapshot
+    t_end = SCENES[scene]["time"]["t_end"]
+    sets = list(sets) + ["output.fields=all"]
+    r = run_one(scene, formulation, courant, rundir, threads, sets, nx,
+                snapshot_dt=t_end / n_snap)
+    out = r.pop("outdir")
+    cfg = config.config_from_dict(config.read_yaml(os.path.join(out, "used_params.yaml")), out)
+    rows = read_log(os.path.join(out, "log.csv"))
+    log = {k: np.array([x[k] for x in rows]) for k in rows[0]}
+    S = log["E_tot"] + log["E_psi"] + log["E_clean"] - log["W_tensile"]
+    E0 = log["E_tot"][0]
+    ts, Rs = [], []
+    for path in sorted(p for p in os.listdir(out) if p.startswith("snapshot_")):
+        snap = read_snapshot(os.path.join(out, path))
+        ts.append(snap.time)
+        Rs.append(residual_rate(cfg, snap.arrays, snap.box, snap.periodic)["R"])
+    ts, Rs = np.array(ts), np.array(Rs)
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (Rs[1:] + Rs[:-1]) * np.diff(ts))])
+    measured = np.interp(ts, log["time"], S - S[0])
+    r.update(explained_t=ts.tolist(), residual_measured=(measured / E0).tolist(),
+             residual_predicted=(integral / E0).tolist(),
+             remainder_end=float((measured[-1] - integral[-1]) / abs(E0)))
     return r
 
 
@@ -74,15 +111,28 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--rundir", default=os.path.join(tempfile.gettempdir(), "gdsph-energy-budget"))
     ap.add_argument("--json", default=None)
+    ap.add_argument("--explain", action="store_true",
+                    help="also integrate the known semi-discrete residual R_W + R_G over snapshots")
+    ap.add_argument("--nx", type=int, default=None, help="resolution (default: the CI size)")
+    ap.add_argument("--set", dest="sets", action="append", default=[],
+                    help="extra override, e.g. mhd.induction=energy_conserving")
     a = ap.parse_args(argv)
     results = []
+    print(f"overrides: {a.sets or 'none'}; nx: {a.nx or 'CI size'}")
     print("| scene | formulation | Courant | steps | max residual / E_tot(0) | dE_tot / E_tot(0) "
           "| E_psi | E_clean | W_tensile | CPU s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for scene in a.scenes:
         for form in a.formulations:
             for c in a.courant:
-                r = run_one(scene, form, c, a.rundir, a.threads)
+                if a.explain:
+                    r = explain(scene, form, c, a.rundir, a.threads, a.sets, a.nx)
+                    print("  t:", " ".join("%.3g" % x for x in r["explained_t"]))
+                    print("  measured S(t)-S(0):", " ".join("%.2e" % x for x in r["residual_measured"]))
+                    print("  integral of R_W+R_G:", " ".join("%.2e" % x for x in r["residual_predicted"]))
+                else:
+                    r = run_one(scene, form, c, a.rundir, a.threads, a.sets, a.nx)
+                    r.pop("outdir")
                 results.append(r)
                 print(f"| {scene} | {form} | {c:g} | {r['steps']} | {r['max_residual']:.2e} | "
                       f"{r['dE_tot']:+.2e} | {r['E_psi_end']:.2e} | {r['E_clean_end']:.2e} | "
@@ -101,8 +151,15 @@ def main(argv=None):
                   "(" + ", ".join("%.2e" % x["max_residual"] for x in rs) + ")")
     if a.json:
         os.makedirs(os.path.dirname(a.json) or ".", exist_ok=True)
+        old = []
+        if os.path.exists(a.json):            # accumulate runs of several invocations
+            with open(a.json) as fh:
+                old = [r for r in json.load(fh) if not any(
+                    (r["scene"], r["formulation"], r["courant"], r.get("nx"), r.get("sets"))
+                    == (x["scene"], x["formulation"], x["courant"], x["nx"], x["sets"])
+                    for x in results)]
         with open(a.json, "w") as fh:
-            json.dump(results, fh, indent=1)
+            json.dump(old + results, fh, indent=1)
     return 0 if ok else 1
 
 

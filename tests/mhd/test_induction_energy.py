@@ -19,9 +19,8 @@ the finite difference shows that R_W, the part no choice of weights removes, is 
 """
 import numpy as np
 import pytest
-from numba import njit
-
 from gdsph_cli import kernels as K
+from gdsph_cli.analysis.energy_budget import pair_sums
 from gdsph_cli.solver import Solver
 
 from test_mhd_core import _cfg, _lattice, _sync
@@ -54,30 +53,6 @@ def _solve(cfg, shift=0.0):
     return {k: p.arrays[k][:n][o].copy() for k in p.arrays if p.arrays[k].shape[0] >= n}, box
 
 
-@njit(cache=True)
-def _pair_sums(kid, sigma, pos, vel, mass, h, rho, fa, box):
-    """Per particle: sum_b m_b v_ab.grad Wbar0 and sum_b m_b v_ab.grad Wbar / rho_b (f_a-weighted)."""
-    n = pos.shape[0]
-    s0 = np.zeros(n)
-    s1 = np.zeros(n)
-    for a in range(n):
-        for b in range(n):
-            if a == b:
-                continue
-            d = pos[a] - pos[b]
-            for c in range(3):
-                d[c] -= box[c] * np.rint(d[c] / box[c])
-            r = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-            iha, ihb = 0.5 / h[a], 0.5 / h[b]
-            ga = sigma * iha ** 5 * K.dfu_over_u(kid, r * iha)
-            gb = sigma * ihb ** 5 * K.dfu_over_u(kid, r * ihb)
-            vr = ((vel[a, 0] - vel[b, 0]) * d[0] + (vel[a, 1] - vel[b, 1]) * d[1]
-                  + (vel[a, 2] - vel[b, 2]) * d[2])
-            s0[a] += mass[b] * vr * 0.5 * (ga + gb)
-            s1[a] += mass[b] * vr * 0.5 * (fa[a] * ga + fa[b] * gb) / rho[b]
-    return s0, s1
-
-
 @pytest.mark.parametrize("formulation,induction", [("gdsph", "antisymmetric"),
                                                    ("gdsph", "energy_conserving"),
                                                    ("tsph", "antisymmetric")])
@@ -96,8 +71,8 @@ def test_ideal_mhd_energy_budget_is_the_known_discretisation_residual(formulatio
           - np.sum(m * B2 / (2 * rho ** 2) * rdot))
     kid = K.kernel_id(cfg.sph.kernel)
     fa = a["fa"] if "fa" in a else np.ones_like(rho)
-    s0, s1 = _pair_sums(kid, K.kernel_sigma(kid), a["pos"], a["vel"], m, a["h"], rho, fa,
-                        np.asarray(box, dtype=np.float64))
+    s0, s1 = pair_sums(kid, K.kernel_sigma(kid), a["pos"], a["vel"], m, a["h"], rho, fa,
+                       np.asarray(box, dtype=np.float64), np.ones(3, dtype=np.bool_))
     R_W = np.sum(m * B2 / (2 * rho ** 2) * (s0 - rdot))
     R_G = np.sum(m / rho * B2 / 2 * (s1 - s0 / rho))
     expected = R_W + (R_G if (formulation == "gdsph" and induction == "antisymmetric") else 0.0)
@@ -107,3 +82,7 @@ def test_ideal_mhd_energy_budget_is_the_known_discretisation_residual(formulatio
     # the finite-difference error of drho/dt
     assert abs(R_W) > 1e-3 * E_mag and abs(R_G) > 1e-3 * E_mag
     assert abs(dE - expected) < 1e-6 * E_mag
+    # the analysis module's own evaluation (density solves of its own) gives the same rate
+    from gdsph_cli.analysis.energy_budget import residual_rate
+    r = residual_rate(cfg, a, box, [True] * 3)
+    assert abs(r["R"] - expected) < 1e-6 * E_mag
