@@ -74,6 +74,11 @@ def _number(rule, integer: bool):
 def _field_strategy(key: str, tp):
     opt, inner = C._is_optional(tp)
     rule = C.RULES.get(key)
+    if key == "output.fields":          # 'all' or a list of dataset names, +/- edits (io/fields.py)
+        from gdsph_cli.io.fields import all_names
+        names = st.sampled_from(all_names())
+        edits = st.lists(st.one_of(names, names.map(lambda n: "-" + n)), max_size=4)
+        return st.one_of(st.none(), st.just("all"), edits)
     if isinstance(rule, C.Choice):
         base = st.sampled_from(rule.values)
     elif inner is bool:
