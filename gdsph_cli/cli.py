@@ -313,7 +313,8 @@ def list_command() -> None:
                    "the column integral.")
 @click.option("--log", "log", is_flag=True, help="Logarithmic colour scale (non-positive pixels blank).")
 @click.option("--range", "vrange", type=float, nargs=2, default=None, metavar="LO HI",
-              help="Colour-scale limits (default: the image's min and max).")
+              help="Colour-scale limits in the colour bar's units (cgs if the snapshot has physical "
+                   "units, else code units; default: the image's min and max).")
 @click.option("--res", type=int, default=512, show_default=True, metavar="N",
               help="Pixels along the longer side of the image.")
 @click.option("--cmap", default="viridis", show_default=True, metavar="NAME",
@@ -324,7 +325,11 @@ def list_command() -> None:
               help="Image to write (PNG).")
 def render_command(snapshot: str, field: str, slice_: str | None, project: str | None,
                    weighted: bool, log: bool, vrange, res: int, cmap: str, centre, output: str) -> None:
-    """Render FIELD of SNAPSHOT as a slice or a projection (SPH kernel interpolation)."""
+    """Render FIELD of SNAPSHOT as a slice or a projection (SPH kernel interpolation).
+
+    Axes and colour bar carry units: cgs (x [cm], density [g cm^-3], B [G]) when the snapshot's
+    /Units are not all 1, else code units. --slice positions are in code units.
+    """
     _require_file(snapshot)
     if (slice_ is None) == (project is None):
         raise InputError("render: give exactly one of --slice AXIS=VALUE or --project AXIS")
@@ -360,21 +365,31 @@ def render_command(snapshot: str, field: str, slice_: str | None, project: str |
     snap = read_snapshot(snapshot, fields=F.get_field(field).needs + ("rho",))
     if value is not None and not (0.0 <= value <= snap.box[normal]):
         raise InputError(f"--slice {slice_}: outside the box, {axis_name} from 0 to {snap.box[normal]:g}")
-    spec_f = F.get_field(field, snap)
+    try:
+        spec_f = F.get_field(field, snap)
+    except InputError:                # the error lists the fields: of the whole file, not the subset
+        spec_f = F.get_field(field, read_snapshot(snapshot))
     values = F.evaluate(field, snap, centre)
     try:
         image = R.render_snapshot(snap, values, normal=normal, value=value, res=res, weighted=weighted)
     except ValueError as e:
         raise InputError(f"{snapshot}: {e}") from None
     where = f"{axis_name} = {value:g}" if value is not None else f"projected along {axis_name}"
-    label = spec_f.label
+    from . import units as U
+    system = U.UnitSystem.from_attrs(snap.units)     # cgs if the run has units, else code units
+    label, dims = spec_f.label, spec_f.dims
     if project is not None:
         label = f"<{label}>_rho" if weighted else f"int {label} d{axis_name}"
+        dims = dims if weighted else U.add(dims, U.LENGTH)
+    shown = where if value is None or not system.physical else \
+        f"{axis_name} = {value * system.length_cm:.4g} cm"
+    t_text = f"{snap.time * system.time_s:.4g} s" if system.physical else f"{snap.time:.4g}"
     if log and not np.any(np.nan_to_num(image.data) > 0.0) and vrange is None:
         raise InputError(f"--log: {field} has no positive values in this image")
     try:
-        R.image_figure(image, output, title=f"{field}, {where}, t = {snap.time:.4g}", label=label,
-                       log=log, vrange=tuple(vrange) if vrange else None, cmap=cmap)
+        R.image_figure(image, output, title=f"{field}, {shown}, t = {t_text}", label=label,
+                       log=log, vrange=tuple(vrange) if vrange else None, cmap=cmap,
+                       dims=dims, units=system)
     except ValueError as e:                      # e.g. an image format matplotlib does not know
         raise InputError(f"{output}: {e}") from None
     click.echo(f"gdsph: wrote {output}: {field}, {where}, {image.shape[1]}x{image.shape[0]} pixels")

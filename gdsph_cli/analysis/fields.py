@@ -1,8 +1,9 @@
 """Per-particle fields derived from a snapshot, for rendering and analysis.
 
-``FIELDS`` maps a name to ``Field(function, label, needs)``: ``function(snap, centre)`` returns an
-(N,) array, ``label`` is the colour-bar text, ``needs`` the snapshot arrays (Particles names) it
-reads. ``get_field`` turns an unknown name, or one the snapshot lacks the arrays for (Bmag of a
+``FIELDS`` maps a name to ``Field(function, label, needs, dims)``: ``function(snap, centre)`` returns
+an (N,) array in code units, ``label`` is the colour-bar text, ``needs`` the snapshot arrays
+(Particles names) it reads and ``dims`` its dimension (gdsph_cli/units.py), from which the figures
+take the unit and the cgs factor. ``get_field`` turns an unknown name, or one the snapshot lacks the arrays for (Bmag of a
 hydro run), into a one-line InputError with a did-you-mean.
 
 Units are code units with mu0 = 1 (physics.md): P_mag = B^2 / 2, J = |curl B|.
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import units as U
 from ..errors import InputError
 from ..io.snapshot import NAME_MAP, SnapshotData
 
@@ -24,6 +26,7 @@ class Field:
     function: Callable[[SnapshotData, np.ndarray | None], np.ndarray]
     label: str
     needs: tuple[str, ...]
+    dims: U.Dims = U.DIMENSIONLESS
 
 
 def density(snap: SnapshotData) -> np.ndarray:
@@ -72,27 +75,28 @@ def _array(name: str, component: int | None = None):
 
 
 FIELDS: dict[str, Field] = {
-    "density": Field(lambda s, c=None: density(s), "density rho", ("mass", "h")),
-    "pressure": Field(_array("P"), "pressure P", ("P",)),
-    "u": Field(_array("u"), "specific internal energy u", ("u",)),
-    "vmag": Field(lambda s, c=None: _norm(s.arrays["vel"]), "|v|", ("vel",)),
-    "vx": Field(_array("vel", 0), "v_x", ("vel",)),
-    "vy": Field(_array("vel", 1), "v_y", ("vel",)),
-    "vz": Field(_array("vel", 2), "v_z", ("vel",)),
-    "vr": Field(_radial_velocity, "radial velocity v_r", ("pos", "vel")),
+    "density": Field(lambda s, c=None: density(s), "density rho", ("mass", "h"), U.DENSITY),
+    "pressure": Field(_array("P"), "pressure P", ("P",), U.PRESSURE),
+    "u": Field(_array("u"), "specific internal energy u", ("u",), U.SPECIFIC_ENERGY),
+    "vmag": Field(lambda s, c=None: _norm(s.arrays["vel"]), "|v|", ("vel",), U.VELOCITY),
+    "vx": Field(_array("vel", 0), "v_x", ("vel",), U.VELOCITY),
+    "vy": Field(_array("vel", 1), "v_y", ("vel",), U.VELOCITY),
+    "vz": Field(_array("vel", 2), "v_z", ("vel",), U.VELOCITY),
+    "vr": Field(_radial_velocity, "radial velocity v_r", ("pos", "vel"), U.VELOCITY),
     "Ekin": Field(lambda s, c=None: 0.5 * density(s) * _norm(s.arrays["vel"]) ** 2,
-                  "kinetic energy density rho v^2/2", ("vel",)),
-    "Bmag": Field(lambda s, c=None: _norm(s.arrays["B"]), "|B|", ("B",)),
-    "Bx": Field(_array("B", 0), "B_x", ("B",)),
-    "By": Field(_array("B", 1), "B_y", ("B",)),
-    "Bz": Field(_array("B", 2), "B_z", ("B",)),
+                  "kinetic energy density rho v^2/2", ("vel",), U.PRESSURE),
+    "Bmag": Field(lambda s, c=None: _norm(s.arrays["B"]), "|B|", ("B",), U.MAGNETIC),
+    "Bx": Field(_array("B", 0), "B_x", ("B",), U.MAGNETIC),
+    "By": Field(_array("B", 1), "B_y", ("B",), U.MAGNETIC),
+    "Bz": Field(_array("B", 2), "B_z", ("B",), U.MAGNETIC),
+    # B^2/2 in code units (mu0 = 1) is B_G^2 / (8 pi) in cgs: a pressure
     "Pmag": Field(lambda s, c=None: 0.5 * _norm(s.arrays["B"]) ** 2, "magnetic pressure B^2/2",
-                  ("B",)),
-    "J": Field(lambda s, c=None: _norm(s.arrays["J"]), "current density |curl B|", ("J",)),
+                  ("B",), U.PRESSURE),
+    "J": Field(lambda s, c=None: _norm(s.arrays["J"]), "current density |curl B|", ("J",), U.CURRENT),
     "eps_divB": Field(_array("divB_err"), "div B error h |div B| / |B|", ("divB_err",)),
-    "psi": Field(_array("psi"), "cleaning field psi", ("psi",)),
+    "psi": Field(_array("psi"), "cleaning field psi", ("psi",), U.PSI),
     "alpha": Field(_array("alpha"), "viscosity alpha", ("alpha",)),
-    "h": Field(_array("h"), "smoothing length h", ("h",)),
+    "h": Field(_array("h"), "smoothing length h", ("h",), U.LENGTH),
 }
 
 

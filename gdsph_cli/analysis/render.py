@@ -309,14 +309,43 @@ def _save(fig, path: str) -> None:
         fig.savefig(tmp, format=fmt, dpi=fig.dpi)
 
 
+def _tex(text: str) -> str:
+    """Exponents as superscripts for matplotlib: 'g cm^-3' -> 'g cm$^{-3}$'."""
+    import re
+    return re.sub(r"\^(-?[0-9.]+)", r"$^{\1}$", text)
+
+
+def _colorbar_layout(aspect: float) -> tuple[tuple[float, float], bool]:
+    """Figure size (inches) and whether the colour bar goes below the image (a wide image)
+    rather than at its right, for an image of width / height ``aspect``."""
+    if aspect > 2.0:                                    # wide: e.g. a thin slab seen edge-on
+        return (7.0, min(max(2.3, 5.8 / aspect + 2.0), 5.6)), True
+    if aspect >= 1.0:
+        return (6.4, max(3.2, 4.6 / aspect + 1.2)), False
+    return (max(3.4, 5.0 * aspect + 2.2), 6.0), False     # tall
+
+
 def image_figure(image: Image, path: str, *, title: str, label: str, log: bool = False,
-                 vrange: tuple[float, float] | None = None, cmap: str = "viridis") -> None:
-    """Write ``image`` with a colour bar; axes in code units."""
+                 vrange: tuple[float, float] | None = None, cmap: str = "viridis",
+                 dims=None, units=None):
+    """Write ``image`` with a colour bar of the image's own height (or, for a wide image, width).
+
+    ``units`` (gdsph_cli.units.UnitSystem, default code units) labels the axes, "x [cm]" or
+    "x [code units]", and scales the extent to cm when physical; ``dims``: the image's dimension,
+    which converts the data (code units) to cgs when physical and appends its unit to ``label``.
+    ``vrange`` is in the units shown. Returns the matplotlib Figure (for tests).
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.colors import LogNorm, Normalize
     from matplotlib.figure import Figure
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
 
-    data = np.ma.masked_invalid(image.data)
+    from ..units import UnitSystem
+    units = units if units is not None else UnitSystem()
+    scale = units.factor(dims) if dims is not None else 1.0
+    if dims is not None:
+        label = units.label(label, dims)
+    data = np.ma.masked_invalid(np.asarray(image.data) * scale)
     if log:
         data = np.ma.masked_less_equal(data, 0.0)
     lo, hi = vrange if vrange is not None else (data.min(), data.max())
@@ -328,39 +357,70 @@ def image_figure(image: Image, path: str, *, title: str, label: str, log: bool =
         lo, hi = (lo / 1.01, hi * 1.01) if log else (lo - d, hi + d)
     norm = LogNorm(lo, hi) if log else Normalize(lo, hi)
 
-    fig = Figure(figsize=(6.4, 5.2), dpi=100)
+    L = units.length_cm if units.physical else 1.0
+    extent = tuple(float(e) * L for e in image.extent)
+    aspect = (extent[1] - extent[0]) / (extent[3] - extent[2])
+    figsize, below = _colorbar_layout(aspect)
+    fig = Figure(figsize=figsize, dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
-    im = ax.imshow(data, origin="lower", extent=image.extent, cmap=cmap, norm=norm,
+    im = ax.imshow(data, origin="lower", extent=extent, cmap=cmap, norm=norm,
                    interpolation="nearest", aspect="equal")
-    ax.set_xlabel(AXES[image.axes[0]])
-    ax.set_ylabel(AXES[image.axes[1]])
-    ax.set_title(title)
-    fig.colorbar(im, ax=ax, label=label)
+    ax.set_xlabel(units.axis_label(AXES[image.axes[0]]))
+    ax.set_ylabel(units.axis_label(AXES[image.axes[1]]))
+    ax.set_title(_tex(title))
+    # the bar shares the image's height (or width): a thin slab gets no bar taller than itself
+    divider = make_axes_locatable(ax)
+    if below:
+        cax = divider.append_axes("bottom", size=0.18, pad=0.55)
+        fig.colorbar(im, cax=cax, orientation="horizontal", label=_tex(label))
+    else:
+        cax = divider.append_axes("right", size="4%", pad=0.12)
+        fig.colorbar(im, cax=cax, label=_tex(label))
     fig.tight_layout()
     _save(fig, path)
+    return fig
 
 
 def log_figure(rows: list[dict], path: str, *, x: str, ys: list[str], logy: bool = False,
-               title: str = "") -> None:
-    """Columns ``ys`` of log.csv rows against column ``x``, one line each."""
+               title: str = ""):
+    """Columns ``ys`` of log.csv rows against column ``x``, one line each; the axes name the
+    columns and their units (log.csv is in code units: gdsph_cli.units.LOG_COLUMNS)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
+    from ..units import log_unit
 
     fig = Figure(figsize=(6.4, 4.4), dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     xv = np.array([r[x] for r in rows], dtype=np.float64)
+    ylabel = _ylabel(ys, log_unit)
     for y in ys:
         yv = np.array([r[y] for r in rows], dtype=np.float64)
         if logy:
             yv = np.where(yv > 0.0, yv, np.nan)
-        ax.plot(xv, yv, label=y)
+        ax.plot(xv, yv, label=_tex(f"{y} [{log_unit(y)}]") if ylabel == _MIXED else y)
     if logy:
         ax.set_yscale("log")
-    ax.set_xlabel(x)
+    ax.set_xlabel(_tex(f"{x} [{log_unit(x)}]"))
+    ax.set_ylabel(_tex(ylabel))
     ax.set_title(title)
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
     _save(fig, path)
+    return fig
+
+
+_MIXED = "value (units in the legend)"
+
+
+def _ylabel(ys: list[str], unit_of) -> str:
+    """'E_kin, E_therm [code energy]' when the columns share a unit, else one 'name [unit]' each."""
+    units = [unit_of(y) for y in ys]
+    if len(set(units)) == 1:
+        text = ", ".join(ys) + f" [{units[0]}]"
+    else:
+        text = "; ".join(f"{y} [{u}]" for y, u in zip(ys, units))
+    return text if len(text) <= 60 else _MIXED
