@@ -433,6 +433,46 @@ def plot_command(log_csv: str, ys: tuple[str, ...], x: str, logy: bool, output: 
     click.echo(f"gdsph: wrote {output}: {', '.join(ys)} against {x}, {len(rows)} rows")
 
 
+@cli.command("profile")
+@click.argument("snapshot", metavar="SNAPSHOT")
+@click.option("--exact", "scene", required=True, type=click.Choice(["sod", "brio-wu", "sedov"]),
+              help="Reference solution: sod (exact Riemann solution), brio-wu (the packaged "
+                   "Athena++ solution, in the wave region), sedov (Sedov-Taylor, along r).")
+@click.option("--quantity", "quantity", default=None, metavar="Q[,Q...]",
+              help="Quantities to compare, comma-separated: sod rho,vx,P,u (default rho,vx,P); "
+                   "brio-wu rho,vx,vy,By,P,u (default all but u); sedov rho,vr,P.")
+@click.option("-o", "--output", "output", default=None, metavar="FILE",
+              help="Figure to write (PNG): the particles, their binned mean and the reference, "
+                   "one panel per quantity. Default: only print the L1 errors.")
+def profile_command(snapshot: str, scene: str, quantity: str | None, output: str | None) -> None:
+    """Compare SNAPSHOT's 1D profile with the reference solution of its scene.
+
+    Prints one line per quantity, L1 = particle mean |q - q_exact| in code units (states, gamma
+    and time from the snapshot and its stored configuration). A snapshot of another scene is
+    refused (exit 2).
+    """
+    _require_file(snapshot)
+    from .analysis import profile as PR
+    from .io.snapshot import read_snapshot
+    names = PR.parse_quantities(quantity, scene)
+    snap = read_snapshot(snapshot, fields=("pos", "vel", "rho", "P", "u", "B", "h"))
+    comp = PR.compare(snap, scene, names, path=snapshot)
+    click.echo(f"gdsph: {snapshot}: {scene} at t = {comp.time:.6g} against {PR.REFERENCES[scene]}; "
+               f"L1 = mean |q - q_exact| over {comp.where}, code units")
+    for name in names:
+        click.echo(f"L1({name}) = {comp.l1[name]:.6g}")
+    for note in comp.notes:
+        click.echo(note)
+    if output is not None:
+        from . import units as U
+        try:
+            PR.figure(comp, output, units=U.UnitSystem.from_attrs(snap.units),
+                      title=f"{scene}, t = {comp.time:.4g}: {snapshot}")
+        except ValueError as e:
+            raise InputError(f"{output}: {e}") from None
+        click.echo(f"gdsph: wrote {output}")
+
+
 def _fail(message: str, status: int) -> None:
     text = " ".join(str(message).split())
     click.echo(f"gdsph: error: {text}", err=True)

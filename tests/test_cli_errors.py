@@ -57,7 +57,8 @@ def test_every_option_documented_in_help():
                     assert p.help, (name, opt)
             if p.param_type_name == "argument":
                 assert p.human_readable_name in h.stdout, (name, p.name)
-    assert set(cli_mod.cli.commands) == {"ic", "run", "restart", "info", "list", "render", "plot"}
+    assert set(cli_mod.cli.commands) == {"ic", "run", "restart", "info", "list", "render", "plot",
+                                         "profile"}
 
 
 def test_bare_gdsph_shows_help():

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SedovProfile", "xi0", "shock_radius", "profiles"]
+__all__ = ["SedovProfile", "xi0", "shock_radius", "profiles", "radial", "binned",
+           "measure_shock_radius", "half_rise_radius"]
 
 
 @dataclass(frozen=True)
@@ -181,3 +182,61 @@ def _central_pressure(E: float, rho0: float, t: float, ex: _Exponents) -> float:
     r_tiny = 1e-200 * radius
     prof = profiles(np.array([r_tiny]), E, rho0, t, ex.gamma)
     return float(prof.p[0])
+
+
+# ---------------------------------------------------------------------------
+# measuring a particle snapshot (scripts/validate/sedov.py, gdsph profile --exact sedov)
+CENTRE = np.array([0.5, 0.5, 0.5])      # the sedov scene's blast centre, box [0, 1)^3
+
+
+def radial(pos, vel, centre=CENTRE):
+    """Distance from ``centre`` and radial velocity v . r_hat (no periodic wrap: the blast sits
+    inside the box)."""
+    d = np.asarray(pos, dtype=float) - np.asarray(centre, dtype=float)
+    r = np.linalg.norm(d, axis=1)
+    vr = np.einsum("ij,ij->i", np.asarray(vel, dtype=float), d) / np.maximum(r, 1e-300)
+    return r, vr
+
+
+def binned(r, q, dr, r_max):
+    """Bin centres and the particle mean of q in bins [k dr, (k + 1) dr) up to r_max (empty: NaN)."""
+    edges = np.arange(0.0, r_max + 0.5 * dr, dr)
+    n, _ = np.histogram(r, edges)
+    s, _ = np.histogram(r, edges, weights=q)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return 0.5 * (edges[1:] + edges[:-1]), np.where(n > 0, s / np.maximum(n, 1), np.nan)
+
+
+def measure_shock_radius(pos, rho, dr=0.01, r_max=0.5, centre=CENTRE):
+    """(radius, density) of the peak of the shell-averaged density profile.
+
+    Particle-mean rho in radial shells of width ``dr``, the peak refined by a parabola through the
+    highest shell and its two neighbours. In the exact solution rho is largest, (gamma+1)/(gamma-1)
+    rho0, right behind the shock and falls steeply inward, so the peak marks the shock without a
+    threshold that would move with how far the SPH jump is smeared; shell averages over thousands
+    of particles make it insensitive to particle noise. Biased inward by a fraction of h.
+    """
+    r = np.linalg.norm(np.asarray(pos, dtype=float) - np.asarray(centre, dtype=float), axis=1)
+    rc, prof = binned(r, rho, dr, r_max)
+    p = np.where(np.isfinite(prof), prof, -np.inf)
+    i = int(np.argmax(p))
+    if 0 < i < len(p) - 1 and np.all(np.isfinite(p[i - 1:i + 2])):
+        a, b, c = p[i - 1], p[i], p[i + 1]
+        den = a - 2.0 * b + c
+        shift = 0.5 * (a - c) / den if den < 0 else 0.0
+        return float(rc[i] + shift * dr), float(b)
+    return float(rc[i]), float(p[i])
+
+
+def half_rise_radius(pos, rho, rho0, dr=0.01, r_max=0.5, centre=CENTRE):
+    """Radius outside the density peak where the shell-mean profile falls to (rho0 + rho_peak) / 2
+    (biased outward, where measure_shock_radius is biased inward)."""
+    r = np.linalg.norm(np.asarray(pos, dtype=float) - np.asarray(centre, dtype=float), axis=1)
+    rc, prof = binned(r, rho, dr, r_max)
+    p = np.where(np.isfinite(prof), prof, -np.inf)
+    i = int(np.argmax(p))
+    half = 0.5 * (rho0 + p[i])
+    for j in range(i, len(p) - 1):
+        if p[j] >= half > p[j + 1]:
+            return float(rc[j] + (p[j] - half) / (p[j] - p[j + 1]) * dr)
+    return float("nan")

@@ -4,7 +4,7 @@ Scene params/sedov.yaml: box [0,1)^3, centre 0.5, rho0 = 1, E = 1 in the central
 P_hot / P_ambient = 1e6 (>= 1e5 so the ambient pressure is negligible). Reference:
 gdsph_cli.analysis.sedov (shock_radius, profiles).
 
-Shock radius from the particles (``measure_shock_radius``): the radius of the peak of the binned
+Shock radius from the particles (``measure_shock_radius``, gdsph_cli/analysis/sedov.py): the radius of the peak of the binned
 radial density profile (particle-mean rho in radial shells of width ``dr``, peak refined by a
 parabola through the highest bin and its two neighbours). Why: in the exact solution rho is
 largest, 4 rho0 for gamma = 5/3, immediately behind the shock and falls steeply inward, so the
@@ -30,51 +30,8 @@ from _common import DOCS, DPI, check_finite, ic_meta, run_case, scene_config, wr
 
 import numpy as np
 
-CENTRE = np.array([0.5, 0.5, 0.5])
-
-
-def radial(pos, vel, centre=CENTRE):
-    """Distance from the centre and radial velocity (the box is periodic, the blast inside it)."""
-    d = pos - centre
-    r = np.linalg.norm(d, axis=1)
-    vr = np.einsum("ij,ij->i", vel, d) / np.maximum(r, 1e-300)
-    return r, vr
-
-
-def binned(r, q, dr, r_max):
-    """Shell centres and particle-mean q over shells of width dr (empty shells NaN)."""
-    edges = np.arange(0.0, r_max + 0.5 * dr, dr)
-    n, _ = np.histogram(r, edges)
-    s, _ = np.histogram(r, edges, weights=q)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return 0.5 * (edges[1:] + edges[:-1]), np.where(n > 0, s / np.maximum(n, 1), np.nan)
-
-
-def measure_shock_radius(pos, rho, dr=0.01, r_max=0.5, centre=CENTRE):
-    """Radius of the peak of the shell-averaged density profile (see module docstring)."""
-    r = np.linalg.norm(pos - centre, axis=1)
-    rc, prof = binned(r, rho, dr, r_max)
-    p = np.where(np.isfinite(prof), prof, -np.inf)
-    i = int(np.argmax(p))
-    if 0 < i < len(p) - 1 and np.all(np.isfinite(p[i - 1:i + 2])):
-        a, b, c = p[i - 1], p[i], p[i + 1]
-        den = a - 2.0 * b + c
-        shift = 0.5 * (a - c) / den if den < 0 else 0.0
-        return float(rc[i] + shift * dr), float(b)
-    return float(rc[i]), float(p[i])
-
-
-def half_rise_radius(pos, rho, rho0, dr=0.01, r_max=0.5, centre=CENTRE):
-    """Radius outside the density peak where the profile falls to (rho0 + rho_peak) / 2."""
-    r = np.linalg.norm(pos - centre, axis=1)
-    rc, prof = binned(r, rho, dr, r_max)
-    p = np.where(np.isfinite(prof), prof, -np.inf)
-    i = int(np.argmax(p))
-    half = 0.5 * (rho0 + p[i])
-    for j in range(i, len(p) - 1):
-        if p[j] >= half > p[j + 1]:
-            return float(rc[j] + (p[j] - half) / (p[j] - p[j + 1]) * dr)
-    return float("nan")
+# shared with gdsph profile --exact sedov
+from gdsph_cli.analysis.sedov import binned, half_rise_radius, measure_shock_radius, radial  # noqa: E402
 
 
 def analyse(snap_path, E, rho0, gamma):

@@ -1,12 +1,11 @@
 """Sedov-Taylor blast (P_hot / P_ambient = 1e6): the run reaches t_end with finite values, the
 total energy is conserved, and the shock radius measured from the particles (peak of the
-shell-averaged density, scripts/validate/sedov.py ``measure_shock_radius``) is within 5 % of the
+shell-averaged density, gdsph_cli.analysis.sedov ``measure_shock_radius``) is within 5 % of the
 Sedov-Taylor value R = xi0 (E t^2 / rho0)^(1/5) (gdsph_cli.analysis.sedov).
 
 CI size: nx = 24 hcp (20160 particles), Wendland C4 / 200 neighbours, t_end = 0.03 (R = 0.283),
 about 15-20 s per formulation on one core.
 """
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,11 +13,8 @@ import pytest
 import yaml
 
 import gdsph_cli
-from gdsph_cli.analysis.sedov import shock_radius
+from gdsph_cli.analysis.sedov import measure_shock_radius, shock_radius
 from gdsph_cli.io.snapshot import read_snapshot
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts" / "validate"))
-from sedov import measure_shock_radius  # noqa: E402
 
 SCENE = Path(gdsph_cli.__file__).parent / "params" / "sedov.yaml"
 T_END = 0.03
