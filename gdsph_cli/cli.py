@@ -473,6 +473,26 @@ def profile_command(snapshot: str, scene: str, quantity: str | None, output: str
         click.echo(f"gdsph: wrote {output}")
 
 
+@cli.command("params")
+@click.option("-o", "--output", "output", default=None, metavar="FILE",
+              help="Write the reference to FILE (markdown) instead of printing it.")
+def params_command(output: str | None) -> None:
+    """Print the parameter reference (markdown): every key of every section with its type,
+    default, allowed values, unit and meaning, each generator's ic keys and the log.csv columns.
+    Generated from the configuration schema; docs/parameters.md is its output."""
+    from .config_doc import render_markdown
+    text = render_markdown()
+    if output is None:
+        click.echo(text, nl=False)
+        return
+    from .io.atomic import atomic_write_text
+    try:
+        atomic_write_text(output, text)
+    except OSError as e:
+        raise InputError(f"{output}: cannot write ({e.strerror})") from None
+    click.echo(f"gdsph: wrote {output}")
+
+
 def _fail(message: str, status: int) -> None:
     text = " ".join(str(message).split())
     click.echo(f"gdsph: error: {text}", err=True)
