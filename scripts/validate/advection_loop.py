@@ -52,18 +52,28 @@ def bookkeeping(log: dict) -> dict:
 
     The tensile correction (physics.md 5.3) is not energy-conserving either; its work
     W_tensile (log.csv) is reported beside, and `rel_mismatch_with_tensile` compares dE_tot
-    with -E_clean + W_tensile. Where beta >= 2 everywhere (the loop) W_tensile is 0."""
+    with -E_clean + W_tensile. Where beta >= 2 everywhere (the loop) W_tensile is 0.
+    The conserved sum is E_tot + E_psi + E_clean - W_tensile (physics.md 10; E_psi the energy
+    held in the cleaning field): `dE_psi` is its change and `budget_residual` the sum's change
+    over E_tot(0) (absent from logs written before E_psi existed)."""
     dE = log["E_tot"] - log["E_tot"][0]
     clean = log["E_clean"]
     wt = log["W_tensile"] if "W_tensile" in log else np.zeros_like(clean)
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.where(clean != 0.0, np.abs(dE + clean) / np.abs(clean), np.nan)
         rel_t = np.where(clean != 0.0, np.abs(dE + clean - wt) / np.abs(clean), np.nan)
-    return {"dE_tot": float(dE[-1]), "minus_E_clean": float(-clean[-1]),
-            "W_tensile": float(wt[-1]),
-            "rel_mismatch": float(rel[-1]), "rel_mismatch_with_tensile": float(rel_t[-1]),
-            "E_tot0": float(log["E_tot"][0]), "E_mag0": float(log["E_mag"][0]),
-            "rel_mismatch_max_after_t": _max_after(log["time"], rel)}
+    out = {"dE_tot": float(dE[-1]), "minus_E_clean": float(-clean[-1]),
+           "W_tensile": float(wt[-1]),
+           "rel_mismatch": float(rel[-1]), "rel_mismatch_with_tensile": float(rel_t[-1]),
+           "E_tot0": float(log["E_tot"][0]), "E_mag0": float(log["E_mag"][0]),
+           "rel_mismatch_max_after_t": _max_after(log["time"], rel)}
+    if "E_psi" in log:
+        dpsi = log["E_psi"] - log["E_psi"][0]
+        S = dE + dpsi + clean - wt
+        out.update(dE_psi=float(dpsi[-1]), E_psi_end=float(log["E_psi"][-1]),
+                   budget_residual=float(S[-1] / abs(log["E_tot"][0])),
+                   budget_residual_max=float(np.max(np.abs(S)) / abs(log["E_tot"][0])))
+    return out
 
 
 def _max_after(t, rel, frac=0.1):

@@ -12,10 +12,12 @@ Energy bookkeeping: AV, resistivity and conductivity move energy between E_kin, 
 and conserve E_tot; divergence cleaning is the one term that removes field energy from E_tot
 (Tricco & Price 2012). So E_tot(t) - E_tot(0) = -E_clean(t) (log.csv), within 10 % of E_clean.
 
-Measured at nx = 48 (this module, snapshots every 0.5; after the cleaning fix of 2026-12-16):
-E_mag loss 0.329 %; mean eps_divB over |B| > 0.1 A0: 0.0136 at t = 0 (the discretised IC),
-0.0020-0.0026 at t = 0.5-2; bookkeeping dE_tot = -1.7799e-10 against -E_clean = -1.7838e-10
-(0.2 %); nx = 32 without outputs: -6.3209e-10 against -6.3237e-10 (0.04 %).
+Measured at nx = 48 (this module, snapshots every 0.5; 2026-12-18, after the viscosity-switch
+fix cacb000 and 3f4eb38, where E_clean became what the psi damping removed; the same run as
+docs/validation/advection_loop/): E_mag loss 0.329 %; mean eps_divB over |B| > 0.1 A0: 0.0136
+at t = 0 (the discretised IC), 0.0020-0.0026 at t = 0.5-2; bookkeeping dE_tot = -1.7800e-10
+against -E_clean = -1.7730e-10 (0.4 %; two thirds of the gap is E_psi, 4.7e-13); nx = 32
+without outputs: -6.3227e-10 against -6.3065e-10 (0.26 %).
 
 CI size: nx = 48 (the scene default, 48 x 28 x 12 = 16128 particles), one run shared by the
 first three tests; the run without outputs uses nx = 32.
