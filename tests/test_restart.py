@@ -7,7 +7,8 @@ from gdsph_cli.io.checkpoint import read_checkpoint
 
 
 @pytest.mark.parametrize("scene", [
-    {"generator": "sod", "nx": 32, "ny_left": 8, "nz_left": 8},
+    pytest.param({"generator": "sod", "nx": 32, "ny_left": 8, "nz_left": 8},
+                 marks=pytest.mark.slow),
     {"generator": "kh", "nx": 20, "nz_layers": 6},
 ])
 def test_restart_bit_for_bit(tmp_path, scene):

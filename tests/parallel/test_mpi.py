@@ -66,7 +66,7 @@ def _compare(a, b):
     return max(worst.values())
 
 
-@pytest.mark.parametrize("scene", ["sod", "kh"])
+@pytest.mark.parametrize("scene", [pytest.param("sod", marks=pytest.mark.slow), "kh"])
 def test_ranks_reproduce_serial(tmp_path, scene):
     pf = _params(tmp_path, scene, 20)
     ref = None

@@ -10,6 +10,7 @@ from gdsph_cli.io.snapshot import read_snapshot
 RES = (32, 64, 128)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
 def test_sod_converges(run_scene, formulation):
     errs = []
@@ -29,6 +30,7 @@ def test_sod_converges(run_scene, formulation):
     assert errs[-1]["rho"] < 0.02
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
 def test_shock_conduction_removes_wall_heating(run_scene, formulation):
     """The thermal shock conduction (paper eqs. 31-33, physics.md 8.3) is there to smooth the

@@ -23,7 +23,8 @@ def test_momentum_conserved_to_roundoff_kh(run_scene, read_log, formulation):
     assert log["E_kin"][-1] != log["E_kin"][0]
 
 
-@pytest.mark.parametrize("shock", [False, True], ids=["", "shock_conduction"])
+@pytest.mark.parametrize("shock", [False, pytest.param(True, marks=pytest.mark.slow)],
+                         ids=["", "shock_conduction"])
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
 def test_energy_conserved_sod(run_scene, read_log, formulation, shock):
     """Also with the thermal shock conduction (physics.md 8.3): its pair flux is antisymmetric

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
 def test_undamped_lattice_keeps_its_energy(run_scene, read_log, formulation):
     d = {"ic": {"generator": "uniform", "nx": 12, "lattice": "hcp", "v_noise": 1.0e-4,
@@ -29,6 +30,7 @@ def test_undamped_lattice_keeps_its_energy(run_scene, read_log, formulation):
     assert dE[half:].max() < 1.5 * dE[:half].max() + 1e-3
 
 
+@pytest.mark.slow
 def test_undamped_low_beta_lattice_stays_quiet(run_scene, read_log):
     """The same through the v-B coupling: beta = 0.2, so the lattice modes are magnetosonic
     and B carries most of their restoring force. Tensile correction on (beta < 1), no
