@@ -156,3 +156,27 @@ def test_yt_and_pynbody_read_default_snapshots(ot_runs, precision):
     pid = np.asarray(f.gas["iord"]).astype(np.int64)
     np.testing.assert_allclose(np.asarray(f.gas["rho"])[np.argsort(pid)], ref.arrays["rho"][order],
                                rtol=1e-6)
+
+
+@pytest.mark.parametrize("compression", ["gzip", "lzf"])
+def test_compressed_snapshot_reads_back_exactly(ot_runs, tmp_path, compression):
+    """Compression is lossless: gdsph, yt and pynbody read the filtered datasets bit for bit."""
+    import pynbody
+    from gdsph_cli.io.snapshot import write_snapshot, yt_load
+    ref = read_snapshot(str(ot_runs["double"] / "snapshot_0001.h5"))
+    path = str(tmp_path / "c.h5")
+    write_snapshot(path, ref.arrays, time=ref.time, box=ref.box, periodic=ref.periodic, cfg=None,
+                   units=ref.units or None, compression=compression)
+    back = read_snapshot(path)
+    for k, a in ref.arrays.items():
+        assert np.array_equal(back.arrays[k], a), k
+    with h5py.File(path, "r") as f:
+        assert f["PartType0/Density"].compression == compression
+    ad = yt_load(path).all_data()
+    ids = ad["PartType0", "ParticleIDs"].d.astype(np.int64)
+    order = np.argsort(ref.arrays["ids"])
+    rho = ad["gas", "density"].to("code_mass/code_length**3").d[np.argsort(ids)]
+    np.testing.assert_array_equal(rho, ref.arrays["rho"][order])
+    g = pynbody.load(path).gas
+    np.testing.assert_array_equal(np.asarray(g["rho"])[np.argsort(np.asarray(g["iord"]))],
+                                  ref.arrays["rho"][order])
