@@ -784,21 +784,10 @@ def dump_config(cfg: Config, path: str) -> None:
 
 
 def features(cfg: Config) -> frozenset[str]:
-    """Feature names used by particles.FIELDS (design.md "Features")."""
-    f = {"core"}
-    if cfg.sph.formulation == "gdsph" and cfg.sph.fa_correction:
-        f.add("fa")
-    if cfg.viscosity.enabled and cfg.viscosity.switch == "cullen_dehnen":
-        f.add("av_switch")
-    if cfg.diffusion.thermal or cfg.diffusion.shock:
-        f.add("diffusion")
-    if cfg.mhd.enabled:
-        f.add("mhd")
-        if cfg.mhd.cleaning:
-            f.add("cleaning")
-        if cfg.mhd.tensile_correction:
-            f.add("tensile")
-    return frozenset(f)
+    """Feature names used by particles.FIELDS (design.md "Features"); the scheme decides them
+    (scheme.features_of, Scheme.features)."""
+    from .scheme import features_of
+    return features_of(cfg)
 
 
 def ic_generator(cfg: Config):

@@ -29,6 +29,7 @@ from .errors import InputError, SimulationError
 from .integrate import global_dt, kdk_step
 from .parallel.comm import get_comm
 from .particles import Particles
+from .scheme import Scheme
 from .solver import Solver
 
 LOG_NAME = "log.csv"
@@ -62,24 +63,25 @@ def load_initial_conditions(cfg):
     return snap.arrays, snap.box, snap.periodic, float(snap.time)
 
 
-def init_particles(cfg, arrays) -> Particles:
-    feats = config_mod.features(cfg)
-    p = Particles.from_arrays(arrays, feats)
+def init_particles(cfg, arrays, scheme: Scheme | None = None) -> Particles:
+    """The scheme's particles (default: built from cfg) from IC arrays, with the start-up
+    values of the fields the IC does not hold."""
+    sch = scheme if scheme is not None else Scheme.from_config(cfg)
+    p = sch.particles_from_arrays(arrays)
     n = p.n_local
     p.vpred[:n] = p.vel[:n]
     p.upred[:n] = p.u[:n]
-    if p.has("t_dvds"):
+    if sch.av_switch:
         p.t_dvds[:n] = -1.0          # no switch history yet: start-up value (physics.md 8.2.8)
-    if p.has("fa"):
+        p.alpha[:n] = sch.alpha_min
+    if sch.fa:
         p.fa[:n] = 1.0
-    if p.has("alpha"):
-        p.alpha[:n] = cfg.viscosity.alpha_min
-    if p.has("B"):
+    if sch.mhd:
         if "B" not in arrays:
             raise InputError("initial conditions: mhd.enabled is true but the IC has no "
                              "MagneticField; expected a B array (or set mhd.enabled: false)")
         p.Bpred[:n] = p.B[:n]
-    if p.has("psi_ch"):
+    if sch.cleaning:
         p.psi_ch_pred[:n] = p.psi_ch[:n]
     if np.any(p.h[:n] <= 0):
         # no usable initial h: estimate from a uniform density over the box
@@ -101,7 +103,7 @@ def set_threads(cfg, comm) -> None:
 # ---------------------------------------------------------------------------
 class Run:
     def __init__(self, cfg, outdir: str, quiet: bool, parts: Particles, box, periodic,
-                 state: dict, restarted: bool, comm=None):
+                 state: dict, restarted: bool, comm=None, scheme: Scheme | None = None):
         self.comm = comm if comm is not None else get_comm()
         self.root = self.comm.rank == 0
         quiet = quiet or not self.root
@@ -113,7 +115,8 @@ class Run:
         self.periodic = np.asarray(periodic, dtype=bool)
         self.state = state
         self.restarted = restarted
-        self.solver = Solver(cfg, parts, self.box, self.periodic, self.comm)
+        self.scheme = scheme if scheme is not None else Scheme.from_config(cfg)
+        self.solver = Solver(cfg, parts, self.box, self.periodic, self.comm, scheme=self.scheme)
         self.stop_reason = None
         self.exit_status = 0            # 0: t_end or max_steps; EXIT_STOP_FILE; 128 + signal
         self.stop_signal = None
@@ -150,7 +153,7 @@ class Run:
         if "psi" in out:
             a = arrays
             vf2 = a["cs"] ** 2 + np.einsum("ij,ij->i", a["B"], a["B"]) / a["rho"]
-            out["psi"] = self.cfg.mhd.clean_factor * np.sqrt(vf2) * a["psi_ch"]
+            out["psi"] = self.scheme.clean_factor * np.sqrt(vf2) * a["psi_ch"]
         return out
 
     def write_snapshot(self, arrays=None, time=None):
@@ -370,19 +373,17 @@ class Run:
             backup_state = dict(s)
             wall0 = _time.time()
             try:
-                t_new = kdk_step(self.solver, s["time"], dt, sort=s["step"] % SORT_EVERY == 0)
+                rep = kdk_step(self.solver, s["time"], dt, sort=s["step"] % SORT_EVERY == 0)
                 check_finite(self.parts, self.comm)
-                if cfg.mhd.enabled:
-                    check_divergence(self.parts, cfg.mhd.divB_error_limit, self.comm)
+                if self.scheme.mhd:
+                    check_divergence(self.parts, self.scheme.divB_error_limit, self.comm)
             except SimulationError as e:
                 self._fail(e, backup, backup_state)
                 raise
-            s["time"] = t_next if landing else t_new
+            s["time"] = t_next if landing else rep.time
             s["step"] += 1
-            s["E_clean"] = s.get("E_clean", 0.0) + self.comm.allreduce_sum(
-                getattr(self.solver, "clean_removed_step", 0.0))
-            s["W_tensile"] = s.get("W_tensile", 0.0) + self.comm.allreduce_sum(
-                getattr(self.solver, "tensile_work_step", 0.0))
+            s["E_clean"] = s.get("E_clean", 0.0) + self.comm.allreduce_sum(rep.clean_removed)
+            s["W_tensile"] = s.get("W_tensile", 0.0) + self.comm.allreduce_sum(rep.tensile_work)
             wall = _time.time() - wall0
             n_act = self._n_global()
             self._log(log, dt, n_act, wall)
@@ -534,11 +535,12 @@ def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool
     outdir = outdir or cfg.output.dir
     if outdir != cfg.output.dir:
         cfg.output.dir = outdir
+    scheme = Scheme.from_config(cfg)
 
     def _load():
         _check_outdir(outdir, overwrite)                           # before any file is touched
         arrays, box, periodic, t0 = load_initial_conditions(cfg)   # bad IC: fail before output
-        parts = init_particles(cfg, arrays)
+        parts = init_particles(cfg, arrays, scheme)
         for old in previous_run(outdir) if overwrite else ():
             try:
                 os.remove(old)
@@ -551,10 +553,10 @@ def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool
     loaded = on_root(comm, _load)
     parts = loaded[0] if comm.rank == 0 else None
     box, periodic, t0 = comm.bcast(loaded[1:] if comm.rank == 0 else None)
-    parts = distribute(comm, parts, config_mod.features(cfg))
+    parts = distribute(comm, parts, scheme.features)
     state = _new_state(t0, cfg.ic.seed)
     return Run(cfg, outdir, quiet, parts, box, periodic, state, restarted=False,
-               comm=comm).execute()
+               comm=comm, scheme=scheme).execute()
 
 
 def on_root(comm, fn):
@@ -588,14 +590,15 @@ def restart(path: str, overrides=(), quiet: bool = False) -> int:
     cfg = config_mod.config_from_dict(d, path, check_files=False)
     outdir = os.path.dirname(os.path.abspath(path))
     cfg.output.dir = outdir
-    feats = config_mod.features(cfg)
+    scheme = Scheme.from_config(cfg)
+    feats = scheme.features
 
     def _parts():
         missing = [k for k in ("pos", "vel", "u", "h", "mass", "ids") if k not in ck.arrays]
         if missing:
             raise InputError(f"{path}: checkpoint lacks the arrays {missing}; "
                              f"expected a gdsph checkpoint")
-        return Particles.from_arrays(ck.arrays, feats)
+        return scheme.particles_from_arrays(ck.arrays)
     parts = distribute(comm, on_root(comm, _parts), feats)
     ck = None                                   # the particles hold the data now
     st = dict(ck_state)
@@ -607,4 +610,5 @@ def restart(path: str, overrides=(), quiet: bool = False) -> int:
             raise InputError(f"{path}: checkpoint state lacks {k!r}; expected a gdsph checkpoint")
     if comm.rank == 0:
         config_mod.dump_config(cfg, os.path.join(outdir, "used_params.yaml"))
-    return Run(cfg, outdir, quiet, parts, box, periodic, st, restarted=True, comm=comm).execute()
+    return Run(cfg, outdir, quiet, parts, box, periodic, st, restarted=True, comm=comm,
+               scheme=scheme).execute()

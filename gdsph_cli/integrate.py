@@ -24,6 +24,7 @@ passes already take that mask.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
@@ -79,12 +80,12 @@ def kick_field(X, Xdot, dt_half, idx):
                 X[i, c] += dt_half * Xdot[i, c]
 
 
-def _mhd_fields(p):
-    """(value, predicted, rate) triples of the MHD fields that exist."""
+def _mhd_fields(sch):
+    """(value, predicted, rate) triples of the MHD fields of the scheme."""
     out = []
-    if p.has("B"):
+    if sch.mhd:
         out.append(("B", "Bpred", "dBdt"))
-    if p.has("psi_ch"):
+    if sch.cleaning:
         out.append(("psi_ch", "psi_ch_pred", "dpsi_ch"))
     return out
 
@@ -95,13 +96,13 @@ def _mhd_fields(p):
 # booked with the velocity the kicks use, v^{n+1/2}: the kinetic energy changes over a KDK
 # step by dt/2 sum m v^{n+1/2} . (a^n + a^{n+1}) exactly (up to the dt^2 (a^{n+1}^2 - a^n^2)
 # term), so that is the work of each part of a.
-def _clean_rate(p, n) -> float:
-    return float(p.dEclean[:n].sum()) if p.has("dEclean") else 0.0
+def _clean_rate(sch, p, n) -> float:
+    return float(p.dEclean[:n].sum()) if sch.cleaning else 0.0
 
 
-def _tensile_power(p, n) -> float:
+def _tensile_power(sch, p, n) -> float:
     """sum m v . a_tensile with the current velocity (v^{n+1/2} inside a step)."""
-    if not p.has("acc_tens"):
+    if not sch.tensile:
         return 0.0
     return float(np.einsum("i,ij,ij->", p.mass[:n], p.vel[:n], p.acc_tens[:n]))
 
@@ -113,9 +114,19 @@ def global_dt(parts, dt_max=None) -> float:
     return dt
 
 
-def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
-    """Advance every particle by dt. Returns the new time. `sort`: re-sort the particles
-    spatially in this step (Solver.prepare_neighbours).
+@dataclass(frozen=True)
+class StepReport:
+    """What a step returns: the new time and this rank's energy terms of the step's budget
+    (physics.md 10; the driver sums them over the ranks into E_clean and W_tensile)."""
+    time: float
+    clean_removed: float = 0.0      # energy the psi damping removed over the step
+    tensile_work: float = 0.0       # work of the tensile correction over the step
+
+
+def kdk_step(solver, time: float, dt: float, sort: bool = True) -> StepReport:
+    """Advance every particle by dt. Returns the new time and the step's energy terms
+    (StepReport). `sort`: re-sort the particles spatially in this step
+    (Solver.prepare_neighbours).
 
     v is kicked (KDK leapfrog, physics.md 9.1). u and B, whose ideal rates are linear in v
     like dx/dt, move with the drift: their ideal rate is the trapezoid over the drift, both
@@ -126,16 +137,17 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
     solver.ensure_neighbours()      # after a restart: lists and ghosts for sph/ideal.py
     p = solver.parts
     n = p.n_local
-    evolve_u = solver.eos.evolves_u
+    sch = solver.scheme
+    evolve_u = sch.evolves_u
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
-    clean0 = _clean_rate(p, n)
+    clean0 = _clean_rate(sch, p, n)
     # kicked part of every rate (total minus the ideal part at v^{n-1/2}), before the old
     # end of the trapezoid is recomputed
-    fields = _drifted_fields(p, evolve_u)
+    fields = _drifted_fields(sch)
     kicked = {x: p.arrays[xd][:n] - p.arrays[xi][:n] for x, _, xd, xi in fields}
     kick(p.vel, p.u, p.acc, p.udot, half, idx, False)
-    tens0 = _tensile_power(p, n)          # v^{n+1/2} . a_T^n
+    tens0 = _tensile_power(sch, p, n)          # v^{n+1/2} . a_T^n
     predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, False)
     solver.ideal_rates(idx)
     for x, xp, xd, xi in fields:
@@ -143,7 +155,7 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
         kick_field(p.arrays[x], rate, half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
         kick_field(p.arrays[xp], rate, half, idx)
-    for x, xp, xd in _mhd_fields(p):
+    for x, xp, xd in _mhd_fields(sch):
         if x != "B":
             kick_field(p.arrays[x], p.arrays[xd], half, idx)
             p.arrays[xp][:n] = p.arrays[x][:n]
@@ -154,21 +166,20 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> float:
     p = solver.parts            # arrays may have been re-ordered / re-allocated
     idx = np.arange(p.n_local, dtype=np.int64)
     n = p.n_local
-    tens1 = _tensile_power(p, n)          # v^{n+1/2} . a_T^{n+1}, before the closing kick
+    tens1 = _tensile_power(sch, p, n)          # v^{n+1/2} . a_T^{n+1}, before the closing kick
     kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
     p.vpred[:n] = p.vel[:n]
     p.upred[:n] = p.u[:n]
-    for x, xp, xd in _mhd_fields(p):
+    for x, xp, xd in _mhd_fields(sch):
         kick_field(p.arrays[x], p.arrays[xd], half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
-    solver.clean_removed_step = half * (clean0 + _clean_rate(p, n))
-    solver.tensile_work_step = half * (tens0 + tens1)
-    return t_new
+    return StepReport(t_new, clean_removed=half * (clean0 + _clean_rate(sch, p, n)),
+                      tensile_work=half * (tens0 + tens1))
 
 
-def _drifted_fields(p, evolve_u):
+def _drifted_fields(sch):
     """(value, predicted, total rate, ideal rate) of the fields that move with the drift."""
-    out = [("u", "upred", "udot", "udot_id")] if evolve_u else []
-    if p.has("B"):
+    out = [("u", "upred", "udot", "udot_id")] if sch.evolves_u else []
+    if sch.mhd:
         out.append(("B", "Bpred", "dBdt", "dBdt_id"))
     return out

@@ -1,7 +1,9 @@
 """The fixed sequence of passes that turns positions and predicted velocities/energies into
 rates: ghosts -> tree -> density/h -> EOS -> gradients/switches -> forces (design.md).
 
-The solver knows nothing of scenes: it gets a Particles object, a box and a Config.
+The solver knows nothing of scenes: it gets a Particles object, a box and a Config, and the
+run's Scheme (scheme.py; built from the Config when not given), which says which features and
+passes are on.
 """
 from __future__ import annotations
 
@@ -12,13 +14,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import kernels, neighbours
+from . import neighbours
 from .parallel.comm import SerialComm
 from .parallel.decomp import imbalance, orb, single_domain
 from .parallel.halo import Halo, migrate
-from .eos import EOSParams, apply_eos
+from .eos import apply_eos
 from .errors import SimulationError
 from .particles import Particles
+from .scheme import Scheme
 from .sph.density import density_pass, gradient_pass
 from .sph.forces import force_pass, pressure_factors
 from .sph.ideal import ideal_rates_pass
@@ -40,37 +43,39 @@ class PassStats:
 
 
 class Solver:
-    def __init__(self, cfg, parts: Particles, box, periodic, comm=None):
+    def __init__(self, cfg, parts: Particles, box, periodic, comm=None, scheme: Scheme | None = None):
         self.comm = comm if comm is not None else SerialComm()
         self.cfg = cfg
+        self.scheme = sch = scheme if scheme is not None else Scheme.from_config(cfg)
+        if parts.features != sch.features:
+            raise ValueError(f"particles carry the features {sorted(parts.features)}, the scheme "
+                             f"{sorted(sch.features)}: build them with scheme.new_particles")
         self.parts = parts
         self.box = np.asarray(box, dtype=np.float64)
         self.periodic = np.asarray(periodic, dtype=np.bool_)
-        s = cfg.sph
-        self.kid = kernels.kernel_id(s.kernel)
-        self.sigma = kernels.kernel_sigma(self.kid)
-        self.eta = kernels.eta_for_neighbours(s.neighbours)
-        self.self_fac = kernels.self_factor(self.kid, s.neighbours)
-        self.tsph = s.formulation == "tsph"
-        self.do_fa = parts.has("fa")
-        self.do_switch = parts.has("alpha")
-        self.do_av = bool(cfg.viscosity.enabled)
-        self.do_turb = bool(cfg.diffusion.thermal)
-        self.do_shock = bool(cfg.diffusion.shock)
-        self.do_mhd = parts.has("B")
-        self.do_clean = parts.has("psi_ch")
-        mhd = getattr(cfg, "mhd", None)
-        self.do_tensile = self.do_mhd and bool(mhd.tensile_correction)
-        self.do_ar = self.do_mhd and bool(mhd.resistivity)
-        self.ec_ind = self.do_mhd and mhd.induction == "energy_conserving"
-        self.alpha_B = float(mhd.alpha_B) if self.do_mhd else 0.0
-        self.f_clean = float(mhd.clean_factor) if self.do_mhd else 0.0
-        self.sigma_c = float(mhd.sigma_c) if self.do_mhd else 0.0
+        self.kid = sch.kid
+        self.sigma = sch.sigma
+        self.eta = sch.eta
+        self.self_fac = sch.self_fac
+        self.tsph = sch.tsph
+        self.do_fa = sch.fa
+        self.do_switch = sch.av_switch
+        self.do_av = sch.av
+        self.do_turb = sch.turb
+        self.do_shock = sch.shock
+        self.do_mhd = sch.mhd
+        self.do_clean = sch.cleaning
+        self.do_tensile = sch.tensile
+        self.do_ar = sch.resistivity
+        self.ec_ind = sch.ec_induction
+        self.alpha_B = sch.alpha_B
+        self.f_clean = sch.clean_factor
+        self.sigma_c = sch.sigma_c
         self.vf = None
         self.ch = _EMPTY1
-        self.eos = EOSParams.from_config(cfg.eos)
+        self.eos = sch.eos
         self.skin = 0.05   # h may grow 5 % before the lists are rebuilt (measured best, scripts/bench.py)
-        self.group_size = int(getattr(s, "group_size", 32))
+        self.group_size = int(getattr(cfg.sph, "group_size", 32))
         self.stats = PassStats()
         self.nd = None
         self.halo = Halo(self.comm, self.box, self.periodic)
@@ -163,13 +168,13 @@ class Solver:
             raise SimulationError(f"h-rho iteration did not converge for {nbad} particles "
                                   f"(e.g. ParticleID {ids[0]}): h would have to grow more than "
                                   f"12 times by {1 + self.skin}")
-        self.halo.refresh(p, ("h", "rho", "nngb"))
+        self.halo.refresh(p, self.scheme.pass_("density").refresh_after)
 
     def eos_update(self, active_idx):
         p = self.parts
         e = self.eos
         apply_eos(e.kind, e.gamma, e.cs0, e.rho0, p.rho, p.upred, p.P, p.cs, active_idx)
-        self.halo.refresh(p, ("P", "cs"))
+        self.halo.refresh(p, self.scheme.pass_("eos").refresh_after)
         self.signal_speeds()
 
     def signal_speeds(self):
@@ -216,7 +221,7 @@ class Solver:
             p.dvds[:n][act] = dvds_new[:n][act]
             p.dvds_S[:n][act] = dvdsS_new[:n][act]
             p.t_dvds[:n][act] = time
-        self.halo.refresh(p, ("fa", "alpha", "dvds_S", "Dturb", "divv"))
+        self.halo.refresh(p, self.scheme.pass_("gradients").refresh_after)
 
     def forces(self, active):
         p = self.parts
@@ -270,7 +275,7 @@ class Solver:
         p = self.parts
         evolve_u = self.eos.evolves_u
         with self._timed("ideal"):
-            self.halo.refresh(p, ("vel",))
+            self.halo.refresh(p, self.scheme.pass_("ideal").refresh_before)
             _, G, IR, X, _, iH, gn = self._pair_factors()
             active = np.zeros(p.n_local, dtype=np.bool_)
             active[active_idx] = True

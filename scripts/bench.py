@@ -78,14 +78,14 @@ def one(args):
     t0 = time.perf_counter()
     p, s = setup(n)
     s.compute_rates(0.0)
-    t = kdk_step(s, 0.0, global_dt(p))
+    t = kdk_step(s, 0.0, global_dt(p)).time
     t_first = time.perf_counter() - t0
     # per-step times; the table reports the median step (this VM's timings are noisy)
     steps = []
     for _ in range(args.steps):
         s.stats.seconds.clear()
         w0 = time.perf_counter()
-        t = kdk_step(s, t, global_dt(p))
+        t = kdk_step(s, t, global_dt(p)).time
         steps.append((time.perf_counter() - w0, dict(s.stats.seconds)))
     steps.sort(key=lambda x: x[0])
     wall_med, per_med = steps[len(steps) // 2]
@@ -143,7 +143,7 @@ def one_mpi(args):
     s = Solver(cfg, p, [1.0, 1.0, 1.0], [True] * 3, comm)
 
     def step(t):
-        return kdk_step(s, t, comm.allreduce_min(global_dt(s.parts)))
+        return kdk_step(s, t, comm.allreduce_min(global_dt(s.parts))).time
     s.compute_rates(0.0)
     t = step(0.0)
     comm.barrier()
@@ -212,12 +212,12 @@ def one_scene(args):
     p = init_particles(cfg, arrays)
     s = Solver(cfg, p, box, periodic)
     s.compute_rates(t0)
-    t = kdk_step(s, t0, global_dt(p))
+    t = kdk_step(s, t0, global_dt(p)).time
     sec0 = dict(s.stats.seconds)
     walls = []
     for k in range(args.steps):
         w0 = time.perf_counter()
-        t = kdk_step(s, t, global_dt(p), sort=k % SORT_EVERY == 0)   # as the driver does
+        t = kdk_step(s, t, global_dt(p), sort=k % SORT_EVERY == 0).time   # as the driver does
         walls.append(time.perf_counter() - w0)
     walls.sort()
     N = p.n_local

@@ -46,7 +46,7 @@ def test_psi_decays_at_the_damping_rate(formulation):
     assert np.ptp(rate) < 1e-8 * rate.mean()
     t = 0.0
     for _ in range(40):
-        t = kdk_step(s, t, global_dt(p))
+        t = kdk_step(s, t, global_dt(p)).time
         p = s.parts
     expected = 0.01 * np.exp(-rate.mean() * t)
     assert rate.mean() * t > 2.0                       # at least two e-folds
@@ -71,7 +71,7 @@ def _blob_run(cleaning, formulation="gdsph", t_end=0.2):
     e0, E0 = err(p), conserved(p)["E_mag"]
     t = 0.0
     while t < t_end:
-        t = kdk_step(s, t, global_dt(p))
+        t = kdk_step(s, t, global_dt(p)).time
         p = s.parts
     tau = float(np.mean(p.h[: p.n_local] / s.ch[: p.n_local])) if cleaning else None
     return e0, err(p), E0, conserved(p)["E_mag"], t, tau

@@ -67,7 +67,7 @@ def _run(cfg, p, box, t_end):
     E0 = conserved(p)
     t = 0.0
     while t < t_end - 1e-12:
-        t = kdk_step(s, t, min(global_dt(p), t_end - t))
+        t = kdk_step(s, t, min(global_dt(p), t_end - t)).time
     return s, E0, conserved(p)
 
 
@@ -76,7 +76,7 @@ def test_mhd_off_allocates_no_magnetic_array():
     p = Particles(10, C.features(cfg))
     assert not any(p.has(k) for k in ("B", "Bpred", "dBdt", "psi_ch", "divB", "a0"))
     s = Solver(cfg, p, [1, 1, 1], [True] * 3)
-    assert not s.do_mhd and not s.do_clean
+    assert not s.scheme.mhd and not s.scheme.cleaning
 
 
 @pytest.mark.parametrize("formulation", ["gdsph", "tsph"])
