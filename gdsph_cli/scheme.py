@@ -160,7 +160,7 @@ class Scheme:
             PassSpec("neighbours", "neighbours.build", ("pos", "h"), (),
                      refresh_after=tuple(f.name for f in self.fields if f.ghost)),
             PassSpec("density", "sph.density.density_pass", ("pos", "mass", "h"),
-                     ("h", "rho", "nngb"), refresh_after=("h", "rho", "nngb")),
+                     ("h", "rho", "nngb"), refresh_after=("h", "rho")),
             PassSpec("eos", "eos.apply_eos + Solver.signal_speeds",
                      ("rho", "upred") + on(("Bpred", mhd), ("psi_ch_pred", cl)),
                      ("P", "cs") + on(("psi", cl)), refresh_after=("P", "cs")),

@@ -25,10 +25,29 @@ from .viscosity import cd_alpha, limiter_xi, shock_indicator
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def density_pass(kid, sigma, self_fac, eta, tol, maxit, pos, mass, h, rho, nngb, active,
-                 pstart, parts, cstart, cand, rcand, flag, scratch_f, scratch_i):
+def density_pass(core, step, hrho, nb):
     """Solve h and rho for the active local particles. Sets flag[a] = 1 where 2h would leave
     the leaf's candidate radius (the caller rebuilds the lists and repeats)."""
+    kid = core.kid
+    sigma = core.sigma
+    pos = core.pos
+    mass = core.mass
+    h = core.h
+    rho = core.rho
+    nngb = core.nngb
+    active = step.active
+    self_fac = hrho.self_fac
+    eta = hrho.eta
+    tol = hrho.tol
+    maxit = hrho.maxit
+    flag = hrho.flag
+    pstart = nb.pstart
+    parts = nb.parts
+    cstart = nb.cstart
+    cand = nb.cand
+    rcand = nb.rcand
+    scratch_f = nb.scratch_f
+    scratch_i = nb.scratch_i
     nleaf = pstart.shape[0] - 1
     eta3 = eta * eta * eta
     W0 = W(kid, sigma, 0.0, 1.0)
@@ -106,16 +125,47 @@ def density_pass(kid, sigma, self_fac, eta, tol, maxit, pos, mass, h, rho, nngb,
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def gradient_pass(kid, sigma, pos, vel, mass, h, rho, irho, u, vf, active,
-                  pstart, parts, cstart, cand,
-                  do_fa, fa,
-                  do_switch, alpha_max, alpha_min, decay_l, time,
-                  alpha, dvds, dvds_S, t_dvds,
-                  alpha_new, dvds_new, dvds_S_new,
-                  do_diff, Dturb,
-                  divv, vsig, use_a0, a0, scratch_f, scratch_i, scratch_m):
+def gradient_pass(core, fac, step, nb, visc, diff, mhd):
     """Per-particle gradients and switches. Outputs for the switch go to *_new arrays so that
     neighbours still read last step's dvds_S (the caller commits them after the pass)."""
+    kid = core.kid
+    sigma = core.sigma
+    pos = core.pos
+    vel = core.vel
+    mass = core.mass
+    h = core.h
+    rho = core.rho
+    u = core.u
+    do_fa = core.do_fa
+    fa = core.fa
+    divv = core.divv
+    vsig = core.vsig
+    irho = fac.IR
+    vf = fac.vf
+    active = step.active
+    pstart = nb.pstart
+    parts = nb.parts
+    cstart = nb.cstart
+    cand = nb.cand
+    scratch_f = nb.scratch_f
+    scratch_i = nb.scratch_i
+    scratch_m = nb.scratch_m
+    do_switch = visc.switch
+    alpha_max = visc.alpha_max
+    alpha_min = visc.alpha_min
+    decay_l = visc.decay_l
+    time = visc.time
+    alpha = visc.alpha
+    dvds = visc.dvds
+    dvds_S = visc.dvds_S
+    t_dvds = visc.t_dvds
+    alpha_new = visc.alpha_new
+    dvds_new = visc.dvds_new
+    dvds_S_new = visc.dvds_S_new
+    do_diff = diff.turb
+    Dturb = diff.D
+    use_a0 = mhd.on
+    a0 = mhd.a0
     nleaf = pstart.shape[0] - 1
     for il in prange(nleaf):
         tid = numba.get_thread_id()

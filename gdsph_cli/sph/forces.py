@@ -38,8 +38,9 @@ from .viscosity import av_pi
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def pressure_factors(tsph, P, rho, h, sigma, do_mhd, B, F, G, IR, X, Xm, iH, gn):
-    """Per-particle factors of the pair loop, for every particle (local and ghost).
+def pressure_factors(core, mhd, fac):
+    """Per-particle factors of the pair loop, for every particle (local and ghost), into the
+    arrays of `fac` (bundles.Factors; Xm only with MHD, else it is X).
 
     The symmetric operator weights particle a's term of a pair by f_a = F_a G_b and b's by
     f_b = F_b G_a (physics.md 4, 5.2):
@@ -49,6 +50,20 @@ def pressure_factors(tsph, P, rho, h, sigma, do_mhd, B, F, G, IR, X, Xm, iH, gn)
     Xm = (P + B^2/2) F, the isotropic stress of the momentum equation (= X without MHD).
     IR = 1/rho; iH = 1/(2h); gn = sigma iH^5 (kernels.g_r without its divisions).
     """
+    tsph = core.tsph
+    sigma = core.sigma
+    P = core.P
+    rho = core.rho
+    h = core.h
+    do_mhd = mhd.on
+    B = mhd.B
+    F = fac.F
+    G = fac.G
+    IR = fac.IR
+    X = fac.X
+    Xm = fac.Xm
+    iH = fac.iH
+    gn = fac.gn
     for i in prange(P.shape[0]):
         ir = 1.0 / rho[i]
         IR[i] = ir
@@ -69,15 +84,71 @@ def pressure_factors(tsph, P, rho, h, sigma, do_mhd, B, F, G, IR, X, Xm, iH, gn)
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def force_pass(kid, tsph, F, G, IR, X, Xm, iH, gn, pos, vel, vdr, mass, h, rho, P, u, vf, active,
-               pstart, parts, cstart, cand,
-               do_fa, fa,
-               do_av, alpha_sw, alpha, alpha0, beta0,
-               do_turb, C_turb, Dturb, do_shock,
-               do_mhd, B, ec_ind, do_tensile, do_ar, alpha_B, do_clean, psi, psi_ch, ch, sigma_c,
-               courant, eta_diff,
-               acc, udot, dt, dBdt, dpsi, divB, J, divB_err, a0, dEclean, acc_tens,
-               udot_id, dBdt_id, scratch_f, scratch_i):
+def force_pass(core, fac, step, nb, visc, diff, mhd, clean):
+    """Momentum, du/dt, the MHD rates and the time-step limit of every active local particle
+    (bundles: core, pair factors, step, neighbour lists, viscosity, diffusion, MHD, cleaning)."""
+    kid = core.kid
+    tsph = core.tsph
+    do_fa = core.do_fa
+    pos = core.pos
+    vel = core.vel
+    vdr = core.vdr
+    mass = core.mass
+    h = core.h
+    rho = core.rho
+    P = core.P
+    u = core.u
+    fa = core.fa
+    acc = core.acc
+    udot = core.udot
+    udot_id = core.udot_id
+    F = fac.F
+    G = fac.G
+    IR = fac.IR
+    X = fac.X
+    Xm = fac.Xm
+    iH = fac.iH
+    gn = fac.gn
+    vf = fac.vf
+    active = step.active
+    courant = step.courant
+    eta_diff = step.eta_diff
+    dt = step.dt
+    pstart = nb.pstart
+    parts = nb.parts
+    cstart = nb.cstart
+    cand = nb.cand
+    scratch_f = nb.scratch_f
+    scratch_i = nb.scratch_i
+    do_av = visc.on
+    alpha_sw = visc.switch
+    alpha = visc.alpha
+    alpha0 = visc.alpha0
+    beta0 = visc.beta0
+    do_turb = diff.turb
+    do_shock = diff.shock
+    C_turb = diff.C
+    Dturb = diff.D
+    do_mhd = mhd.on
+    ec_ind = mhd.ec_ind
+    do_tensile = mhd.tensile
+    do_ar = mhd.ar
+    alpha_B = mhd.alpha_B
+    B = mhd.B
+    dBdt = mhd.dBdt
+    dBdt_id = mhd.dBdt_id
+    divB = mhd.divB
+    J = mhd.J
+    divB_err = mhd.divB_err
+    a0 = mhd.a0
+    acc_tens = mhd.acc_tens
+    do_clean = clean.on
+    sigma_c = clean.sigma_c
+    psi = clean.psi
+    psi_ch = clean.psi_ch
+    ch = clean.ch
+    dpsi = clean.dpsi
+    dEclean = clean.dEclean
     nleaf = pstart.shape[0] - 1
     fcour = 1.25 * courant   # GASOLINE dtFacCourant = 1.25 eta_C (physics.md 9.2)
     for il in prange(nleaf):

@@ -37,9 +37,36 @@ def pdv_pair(Xa, Gb, wdotr):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def ideal_rates_pass(kid, tsph, G, IR, X, iH, gn, pos, vdr, mass, h, active,
-                     pstart, parts, cstart, cand, do_fa, fa, evolve_u, do_mhd, B, ec_ind,
-                     udot_id, dBdt_id, divv_dr, scratch_f, scratch_i):
+def ideal_rates_pass(core, fac, step, nb, mhd):
+    """udot_id (if u evolves), dBdt_id (MHD) and divv_dr of the active local particles, with
+    the drift velocity core.vdr (bundles: core, pair factors, step, neighbour lists, MHD)."""
+    kid = core.kid
+    tsph = core.tsph
+    evolve_u = core.evolve_u
+    do_fa = core.do_fa
+    pos = core.pos
+    vdr = core.vdr
+    mass = core.mass
+    h = core.h
+    fa = core.fa
+    udot_id = core.udot_id
+    divv_dr = core.divv_dr
+    G = fac.G
+    IR = fac.IR
+    X = fac.X
+    iH = fac.iH
+    gn = fac.gn
+    active = step.active
+    pstart = nb.pstart
+    parts = nb.parts
+    cstart = nb.cstart
+    cand = nb.cand
+    scratch_f = nb.scratch_f
+    scratch_i = nb.scratch_i
+    do_mhd = mhd.on
+    B = mhd.B
+    ec_ind = mhd.ec_ind
+    dBdt_id = mhd.dBdt_id
     nleaf = pstart.shape[0] - 1
     for il in prange(nleaf):
         tid = numba.get_thread_id()
