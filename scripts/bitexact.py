@@ -54,10 +54,16 @@ def run_case(tree, name, scene, sets, outdir):
             "--set", "output.snapshot_dt=null", "--set", "parallel.threads=1"]
     for s in sets:
         args += ["--set", s]
-    code = "import sys; from gdsph_cli.cli import main; sys.argv = ['gdsph', 'run'] + %r; main()" % args
+    # the package must come from `tree`: `python -c` puts the working directory first on
+    # sys.path, so run in the (fresh) output directory and check where gdsph_cli came from
+    code = ("import sys, gdsph_cli; assert gdsph_cli.__file__.startswith(%r), gdsph_cli.__file__; "
+            "from gdsph_cli.cli import main; sys.argv = ['gdsph', 'run'] + %r; main()"
+            % (os.path.join(tree, "gdsph_cli"), args))
     env = dict(os.environ, PYTHONPATH=tree)
     env.pop("NUMBA_CACHE_DIR", None)
-    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    os.makedirs(outdir, exist_ok=True)
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       cwd=outdir)
     if r.returncode != 0:
         raise SystemExit(f"{name} with {tree} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}")
 
