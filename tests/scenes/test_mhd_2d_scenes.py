@@ -4,8 +4,8 @@ Each runs to the paper's end time (KH: t = 1.2, into the nonlinear growth) at re
 resolution and is checked against what holds independently of the code:
 * finite fields throughout (the run stops loudly otherwise);
 * the energy budget: AV, resistivity and conduction conserve E_tot, so
-  E_tot(t) - E_tot(0) = -E_clean + W_tensile (cleaning removes field energy, the tensile
-  correction does work, physics.md 5.3 and 7) up to what the scheme itself does not conserve:
+  E_tot + E_psi changes by -E_clean + W_tensile (the psi damping removes field energy, the
+  tensile correction does work, physics.md 5.3, 7 and 10) up to what the scheme itself does not conserve:
   the time-integration error and, in the dB/dt form with the averaged kernel gradient, the
   mismatch between the SPH divergence in the induction / magnetic-pressure terms and the
   summation density in E_mag = sum m B^2 / 2 rho. Bounded here by 1e-3 of E_tot(0) (2e-3 for
@@ -52,9 +52,11 @@ def _run(scene, tmp, ic, t_end, formulation="gdsph", snapshot_dt=None):
 
 
 def _budget(log, without_tensile=False):
-    """|dE_tot - (-E_clean + W_tensile)| / E_tot(0); with `without_tensile` also the same
+    """|dE_tot - (-E_clean + W_tensile)| / E_tot(0), with dE_tot including the energy held by
+    the cleaning field, E_psi (log.csv; the hyperbolic cleaning moves energy between E_mag and
+    E_psi, only the damping, E_clean, removes it); with `without_tensile` also the same
     residual with W_tensile left out, to show that booking the correction's work matters."""
-    dE = log["E_tot"][-1] - log["E_tot"][0]
+    dE = (log["E_tot"][-1] + log["E_psi"][-1]) - (log["E_tot"][0] + log["E_psi"][0])
     booked = -log["E_clean"][-1] + log["W_tensile"][-1]
     print(f"dE_tot = {dE:.4e}, -E_clean + W_tensile = {booked:.4e} "
           f"(E_clean {log['E_clean'][-1]:.3e}, W_tensile {log['W_tensile'][-1]:.3e}), "
