@@ -211,6 +211,79 @@ def _check_eos(ctx: _Ctx, eos: EOSConfig, gamma_key: str = "eos.gamma") -> None:
         raise ctx.error("eos.rho0", "required (a number > 0) when eos.type is barotropic")
 
 
+def _scene_units(ctx: _Ctx, raws: dict) -> dict:
+    """The units section: as written; else the code units of the scene's generator
+    (``Generator.units``, e.g. the cloud's R_c, M_c, G = 1) or of the IC file (its ``/Units``).
+    Units that contradict the generator's or the file's are refused: the particle values would
+    be read in the wrong units."""
+    given = raws["units"]
+    ic = raws["ic"]
+    own, whose = None, ""
+    name = ic.get("generator")
+    if isinstance(name, str) and ic.get("file") is None:
+        gen = (getattr(ics, "GENERATORS", {}) or {}).get(name)
+        own = getattr(gen, "units", None)
+        whose = f"generator {name!r}"
+    elif isinstance(ic.get("file"), str) and ctx.check_files:
+        path = ic["file"]
+        if not os.path.isabs(path):
+            path = os.path.normpath(os.path.join(ctx.base_dir, path))
+        own = _file_units(path)
+        whose = f"IC file {path!r}"
+    if not own:
+        return given
+    if not given:
+        return dict(own)
+    for k, v in own.items():
+        g = given.get(k, 1.0)
+        if not (isinstance(g, (int, float)) and _same(g, v)):
+            raise ctx.error(f"units.{k}", f"expected {v:.10g} (the code units of the {whose}) "
+                                          f"or no units section, got {show(g)}")
+    return given
+
+
+def _file_units(path: str) -> dict | None:
+    """length_cm, mass_g, time_s of an IC file's or snapshot's /Units (None: none or unreadable;
+    reading the file proper reports what is wrong with it)."""
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            if "Units" not in f:
+                return None
+            a = f["Units"].attrs
+            return {"length_cm": float(a["UnitLength_in_cm"]), "mass_g": float(a["UnitMass_in_g"]),
+                    "time_s": float(a["UnitTime_in_s"])}
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def _quantities_in_code_units(ctx: _Ctx, raws: dict, units: UnitsConfig) -> dict:
+    """Values written with a unit ('0.2 km/s', schema.KEY_UNITS) -> numbers in code units."""
+    from . import units as U
+    from .schema import KEY_UNITS
+    system = U.UnitSystem(units.length_cm, units.mass_g, units.time_s)
+    out = {k: dict(v) for k, v in raws.items()}
+    for key, dims in KEY_UNITS.items():
+        sec, _, name = key.partition(".")
+        value = out.get(sec, {}).get(name)
+        if not isinstance(value, str) or isinstance(dims, str):
+            continue
+        want = f"a number in code units or a quantity in {U.describe_dims(dims)} or alike, such as " \
+               f"'{_EXAMPLE.get(tuple(dims), '1 ' + U.describe_dims(dims))}'"
+        try:
+            cgs, got = U.parse_quantity(value)
+        except ValueError as e:
+            raise ctx.error(key, f"expected {want}: {e}") from None
+        if tuple(got) != tuple(dims):
+            raise ctx.error(key, f"expected {want}, got {value!r} ({U.describe_dims(got)})")
+        out[sec][name] = U.code_value(cgs, dims, system)
+    return out
+
+
+_EXAMPLE = {(1, 0, -1, 0): "0.2 km/s", (-3, 1, 0, 0): "1e-14 g/cm^3", (0, 0, 1, 0): "4.7e5 yr",
+            (1, 0, 0, 0): "100 AU"}
+
+
 def _build(d, ctx: _Ctx) -> Config:
     if d is None:
         d = {}
@@ -221,8 +294,12 @@ def _build(d, ctx: _Ctx) -> Config:
         if name not in SECTIONS:
             raise _unknown_key(ctx, "", name, list(SECTIONS))
     raws = {name: _section_dict(ctx, name, d.get(name)) for name in SECTIONS}
+    raws["units"] = _scene_units(ctx, raws)
+    units = _build_section(ctx, "units", UnitsConfig, raws["units"])
+    raws = _quantities_in_code_units(ctx, raws, units)
     built = {name: _build_section(ctx, name, cls, raws[name])
-             for name, cls in SECTIONS.items() if name != "ic"}
+             for name, cls in SECTIONS.items() if name not in ("ic", "units")}
+    built["units"] = units
     _check_eos(ctx, built["eos"])
     v = built["viscosity"]
     if v.alpha_min > v.alpha_max:

@@ -91,19 +91,7 @@ MEANINGS: dict[str, str] = {
 }
 
 # units of keys that have one (code units unless said otherwise); the others are numbers
-KEY_UNITS: dict[str, U.Unit] = {
-    "eos.cs0": U.VELOCITY,
-    "eos.rho0": U.DENSITY,
-    "gravity.epsilon": U.LENGTH,
-    "time.t_end": U.TIME,
-    "time.dt_max": U.TIME,
-    "output.snapshot_dt": U.TIME,
-    "output.checkpoint_dt": U.TIME,
-    "output.checkpoint_wall_minutes": "min (wall clock)",
-    "units.length_cm": "cm",
-    "units.mass_g": "g",
-    "units.time_s": "s",
-}
+from .schema import KEY_UNITS  # noqa: E402  (the one table: schema.py, config.py converts by it)
 
 # conditions config.py checks across keys (not rules on one field)
 EXTRA_ALLOWED: dict[str, str] = {

@@ -24,10 +24,13 @@ def conserved(parts, comm=None, predicted=False, eos=None) -> dict:
     where v, u, B, psi/c_h of a particle in mid-step are its half-step values)."""
     d = _local_sums(parts, predicted, eos)
     dmax = d.pop("divB_max")
+    rmax = d.pop("rho_max")
     if comm is not None and comm.size > 1:
         v = comm.allreduce_sum(np.array([d[k] for k in KEYS]))
         d = {k: float(x) for k, x in zip(KEYS, v)}
         dmax = float(comm.allreduce_max(dmax))
+        rmax = float(comm.allreduce_max(rmax))
+    d["rho_max"] = rmax
     d["E_tot"] = d["E_kin"] + d["E_therm"] + d["E_mag"] + d["E_pot"]
     # eps_divB = h |div B| / |B| (physics.md 10): mean and max over all particles
     d["divB_mean"] = d.pop("divB_sum") / max(d.pop("n"), 1.0)
@@ -67,6 +70,7 @@ def _local_sums(parts, predicted=False, eos=None) -> dict:
         dsum, dmax = float(e.sum()), float(e.max())
     return {
         "divB_sum": dsum, "divB_max": dmax, "n": float(n),
+        "rho_max": float(parts.rho[:n].max()) if n else 0.0,
         "E_kin": ekin, "E_therm": eth, "E_mag": emag, "E_pot": epot, "E_psi": epsi,
         "px": float(mom[0]), "py": float(mom[1]), "pz": float(mom[2]),
         "Lx": float(L[0]), "Ly": float(L[1]), "Lz": float(L[2]),

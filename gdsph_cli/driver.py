@@ -52,14 +52,19 @@ ETA_STEPS = 32
 # ---------------------------------------------------------------------------
 # set-up
 # ---------------------------------------------------------------------------
-def load_initial_conditions(cfg):
-    """(arrays, box, periodic, time) from the configured generator or IC file."""
+def load_initial_conditions(cfg, meta: dict | None = None):
+    """(arrays, box, periodic, time) from the configured generator or IC file; ``meta``, if
+    given, is updated with what the IC records of its scene (the cloud's t_ff, ...)."""
     if cfg.ic.generator is not None:
         gen = config_mod.ic_generator(cfg)
         ic = gen.build(config_mod.ic_params(cfg))
+        if meta is not None:
+            meta.update(ic.meta)
         return ic.arrays, ic.box, ic.periodic, float(ic.time)
     from .io.snapshot import read_snapshot
     snap = read_snapshot(cfg.ic.file)
+    if meta is not None:
+        meta.update(snap.meta or {})
     return snap.arrays, snap.box, snap.periodic, float(snap.time)
 
 
@@ -245,11 +250,21 @@ class Run:
         eta = self._eta()
         line = (f"t = {s['time']:.6g} / {t_end:.6g}  step {s['step']}  dt {dt:.3e}  "
                 f"{ups:.3g} updates/s  ETA {_fmt_dur(eta)}")
+        if self.scheme.gravity and s.get("t_ff"):
+            line += f"  t/t_ff {s['time'] / s['t_ff']:.3f}  rho_max {self._rho_text()}"
         if self._progress_tty:
             sys.stdout.write("\r" + line.ljust(100))
         else:
             sys.stdout.write(line + "\n")
         sys.stdout.flush()
+
+    def _rho_text(self) -> str:
+        """rho_max for the progress line: in g cm^-3 when the run has physical units."""
+        from .units import DENSITY, UnitSystem
+        u = self.cfg.units
+        us = UnitSystem(u.length_cm, u.mass_g, u.time_s)
+        rho = getattr(self, "_rho_max", float("nan")) * us.factor(DENSITY)
+        return f"{rho:.3g} {us.unit(DENSITY)}" if us.physical else f"{rho:.3g}"
 
     def _eta(self) -> float:
         """Seconds to t_end (or max_steps, if sooner) at the measured rate of the recent
@@ -357,7 +372,10 @@ class Run:
                 if cfg.output.checkpoint_dt:
                     s["next_ckpt_t"] = s["time"] + cfg.output.checkpoint_dt
                 self.write_snapshot()
-                self._log(log, 0.0, self._n_global(), _time.time() - wall0)
+                row = self._log(log, 0.0, self._n_global(), _time.time() - wall0)
+                if self.scheme.gravity and not s.get("t_ff"):
+                    # the free-fall time of the densest gas at t = 0, the clock of a collapse
+                    s["t_ff"] = math.sqrt(3.0 * math.pi / (32.0 * self.scheme.G * row["rho_max"]))
             return self._loop(log)
         finally:
             for sig, h in old.items():
@@ -381,6 +399,7 @@ class Run:
         row["W_tensile"] = s.get("W_tensile", 0.0)
         if log is not None:
             log.write(row)
+        self._rho_max = row["rho_max"]
         return row
 
     def _loop(self, log) -> int:
@@ -431,8 +450,11 @@ class Run:
             s["E_clean"] = s.get("E_clean", 0.0) + self.comm.allreduce_sum(rep.clean_removed)
             s["W_tensile"] = s.get("W_tensile", 0.0) + self.comm.allreduce_sum(rep.tensile_work)
             wall = _time.time() - wall0
-            self._log(log, dt, n_act, wall)
+            row = self._log(log, dt, n_act, wall)
             self.progress(dt, n_act / wall if wall > 0 else 0.0)
+            if cfg.time.rho_max_stop is not None and row["rho_max"] >= cfg.time.rho_max_stop:
+                self.stop_reason = "rho_max"
+                break
             if cfg.output.snapshot_dt and s["time"] >= s["next_snap_t"] - eps:
                 if s["time"] < t_end - eps:
                     self.write_snapshot()
@@ -594,9 +616,11 @@ def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool
         cfg.output.dir = outdir
     scheme = Scheme.from_config(cfg)
 
+    meta: dict = {}
+
     def _load():
         _check_outdir(outdir, overwrite)                           # before any file is touched
-        arrays, box, periodic, t0 = load_initial_conditions(cfg)   # bad IC: fail before output
+        arrays, box, periodic, t0 = load_initial_conditions(cfg, meta)   # bad IC: fail before output
         parts = init_particles(cfg, arrays, scheme)
         for old in previous_run(outdir) if overwrite else ():
             try:
@@ -606,12 +630,14 @@ def run(cfg, *, source: str = "<config>", outdir: str | None = None, quiet: bool
                                  f"--overwrite ({e.strerror})") from None
         os.makedirs(outdir, exist_ok=True)
         config_mod.dump_config(cfg, os.path.join(outdir, "used_params.yaml"))
-        return parts, box, periodic, t0
+        return parts, box, periodic, t0, meta.get("t_ff")
     loaded = on_root(comm, _load)
     parts = loaded[0] if comm.rank == 0 else None
-    box, periodic, t0 = comm.bcast(loaded[1:] if comm.rank == 0 else None)
+    box, periodic, t0, t_ff = comm.bcast(loaded[1:] if comm.rank == 0 else None)
     parts = distribute(comm, parts, scheme.features)
     state = _new_state(t0, cfg.ic.seed)
+    if t_ff:
+        state["t_ff"] = float(t_ff)       # the scene's own free-fall time (its IC says it)
     return Run(cfg, outdir, quiet, parts, box, periodic, state, restarted=False,
                comm=comm, scheme=scheme).execute()
 

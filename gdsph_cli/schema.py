@@ -17,10 +17,28 @@ import typing
 from dataclasses import dataclass, field
 from typing import Optional, Union
 
+from . import units as U
 from .kernels import KERNEL_IDS
 from .validation import AT_LEAST_1, NONNEG, POSITIVE, Choice, Range, rule_of, setting
 
 KERNELS = tuple(KERNEL_IDS)             # the one list of kernel names is kernels.py's
+
+# the unit of each dimensional key: a YAML value may be a number in code units or a text with
+# a unit ('0.2 km/s', units.parse_quantity), which config.py converts to code units
+KEY_UNITS: dict[str, U.Unit] = {
+    "eos.cs0": U.VELOCITY,
+    "eos.rho0": U.DENSITY,
+    "gravity.epsilon": U.LENGTH,
+    "time.t_end": U.TIME,
+    "time.dt_max": U.TIME,
+    "time.rho_max_stop": U.DENSITY,
+    "output.snapshot_dt": U.TIME,
+    "output.checkpoint_dt": U.TIME,
+    "output.checkpoint_wall_minutes": "min (wall clock)",
+    "units.length_cm": "cm",
+    "units.mass_g": "g",
+    "units.time_s": "s",
+}
 
 
 @dataclass
@@ -108,6 +126,7 @@ class TimeConfig:
     eta_diff: float = setting(0.1, POSITIVE)
     dt_max: Optional[float] = setting(None, POSITIVE)
     block_steps: bool = False           # hierarchical block time-steps, physics.md 9.3
+    rho_max_stop: Optional[float] = setting(None, POSITIVE)   # stop once the densest particle reaches it
 
 
 @dataclass

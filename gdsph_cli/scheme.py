@@ -18,7 +18,7 @@ from .eos import EOSParams
 from .particles import FIELDS, FieldSpec, Particles
 
 
-G_CGS = 6.67430e-8           # CODATA 2018, cm^3 g^-1 s^-2
+from .units import G_CGS  # noqa: E402,F401  (CODATA 2018, cm^3 g^-1 s^-2)
 
 
 def gravitational_constant(cfg) -> float:

@@ -6,12 +6,17 @@ length is ``UnitLength_in_cm`` cm, one code mass ``UnitMass_in_g`` g, one code t
 ``UnitMagneticField_in_gauss`` G = sqrt(4 pi M / (L T^2)) (mu0 = 1 in code units, physics.md 11.3),
 so B carries its own power rather than being spelt in L, M, T.
 
+Quantities: a parameter with a unit (config_doc.KEY_UNITS) may be given in YAML as a number in
+code units or as text with a unit, ``0.2 km/s``, ``1e-14 g/cm^3``, ``4.7e5 yr`` (``parse_quantity``);
+the config converts it to code units with the run's ``units``.
+
 Labels: with physical units (``UnitSystem.physical``, the snapshot's L, M, T not all 1) values are
 shown in cgs, ``g cm^-3``; otherwise in code units, ``code mass / code length^3``.
 """
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Mapping, Union
 
@@ -31,6 +36,15 @@ ANGULAR_MOMENTUM: Dims = (2, 1, -1, 0)
 MAGNETIC: Dims = (0, 0, 0, 1)
 CURRENT: Dims = (-1, 0, 0, 1)                      # |curl B| (mu0 = 1)
 PSI: Dims = (1, 0, -1, 1)                          # cleaning field psi: B times a speed
+
+# physical constants (cgs): CODATA 2018, IAU 2012/2015 nominal values
+G_CGS = 6.67430e-8                 # cm^3 g^-1 s^-2
+MSUN_G = 1.988409870698051e33      # IAU 2015 GM_sun / G
+PC_CM = 3.0856775814913673e18      # IAU 2015
+AU_CM = 1.495978707e13             # IAU 2012
+YR_S = 3.15576e7                   # Julian year
+K_B_CGS = 1.380649e-16             # erg K^-1
+M_H_G = 1.6735575e-24              # hydrogen atom
 
 _CODE_NAMES = ("code length", "code mass", "code time", "code B")
 _CGS_NAMES = ("cm", "g", "s", "G")
@@ -147,6 +161,7 @@ LOG_COLUMNS: dict[str, tuple[Unit, str]] = {
                         "(physics.md 7, 10)"),
     "W_tensile": (ENERGY, "work done so far by the tensile-instability correction (physics.md 5.3)"),
     "E_psi": (ENERGY, "energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)"),
+    "rho_max": (DENSITY, "largest density of any particle (time.rho_max_stop ends the run on it)"),
 }
 
 
@@ -155,3 +170,60 @@ def log_unit(column: str) -> str:
     log.csv is written in code units whatever the run's ``units``."""
     unit = LOG_COLUMNS[column][0] if column in LOG_COLUMNS else "unknown unit"
     return unit if isinstance(unit, str) else code_unit(unit)
+
+
+# ---------------------------------------------------------------------------
+# quantities with units in parameter files: "0.2 km/s" -> (2e4, VELOCITY)
+_UNIT_WORDS: dict[str, tuple[float, Dims]] = {
+    "cm": (1.0, LENGTH), "m": (1e2, LENGTH), "km": (1e5, LENGTH), "AU": (AU_CM, LENGTH),
+    "au": (AU_CM, LENGTH), "pc": (PC_CM, LENGTH), "kpc": (1e3 * PC_CM, LENGTH),
+    "g": (1.0, MASS), "kg": (1e3, MASS), "Msun": (MSUN_G, MASS),
+    "s": (1.0, TIME), "yr": (YR_S, TIME), "kyr": (1e3 * YR_S, TIME), "Myr": (1e6 * YR_S, TIME),
+    "G": (1.0, MAGNETIC), "mG": (1e-3, MAGNETIC), "uG": (1e-6, MAGNETIC),
+}
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_FACTOR = re.compile(r"([A-Za-z]+)(?:\^?([-+]?\d+(?:\.\d+)?))?$")
+
+
+def scale(dims: Dims, a: float) -> Dims:
+    return tuple(x * a for x in dims)               # type: ignore[return-value]
+
+
+def parse_quantity(text: str) -> tuple[float, Dims]:
+    """'0.2 km/s' -> (20000.0, VELOCITY): the value in cgs and its dimensions. Units are words of
+    ``_UNIT_WORDS`` with optional powers (``cm^-3``, ``cm3``), multiplied by spaces or ``*`` and
+    divided by ``/`` (everything after a ``/`` is in the denominator: ``g/cm^3``,
+    ``erg/(g s)`` is not supported). ValueError with what is wrong."""
+    m = re.match(rf"\s*({_NUMBER})\s*(.*?)\s*$", str(text))
+    if not m:
+        raise ValueError(f"expected a number and a unit such as '0.2 km/s', got {text!r}")
+    value = float(m.group(1))
+    rest = m.group(2)
+    dims: Dims = DIMENSIONLESS
+    num, _, den = rest.partition("/")
+    for part, sign in ((num, 1), (den, -1)):
+        for tok in re.split(r"[\s*]+", part.strip()):
+            if not tok:
+                continue
+            f = _FACTOR.match(tok)
+            if not f or f.group(1) not in _UNIT_WORDS:
+                raise ValueError(f"unknown unit {tok!r} in {text!r} (known: "
+                                 f"{', '.join(_UNIT_WORDS)})")
+            c, d = _UNIT_WORDS[f.group(1)]
+            p = sign * (float(f.group(2)) if f.group(2) else 1.0)
+            value *= c ** p
+            dims = add(dims, scale(d, p))
+    return value, dims
+
+
+def describe_dims(dims: Dims) -> str:
+    """'cm s^-1' style text of dimensions, for error messages."""
+    return cgs_unit(dims)
+
+
+def code_value(cgs_value: float, dims: Dims, system: "UnitSystem") -> float:
+    """A cgs value in the code units of ``system`` (whatever ``physical`` says)."""
+    a, b, c, d = dims
+    one = (system.length_cm ** a * system.mass_g ** b * system.time_s ** c
+           * system.gauss ** d)
+    return cgs_value / one

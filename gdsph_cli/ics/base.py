@@ -52,6 +52,9 @@ class Generator:
     name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     Params: ClassVar[type] = type(None)
+    # the scene's own code units (length_cm, mass_g, time_s), for scenes set up in physical units
+    # (the cloud); a run of it takes them unless its parameter file says otherwise (config.py)
+    units: ClassVar[dict | None] = None
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

@@ -19,6 +19,7 @@ COLUMNS: tuple[str, ...] = (
     "E_clean",          # energy the psi damping has removed so far (physics.md 10)
     "W_tensile",        # work done by the (non-conservative) tensile correction so far
     "E_psi",            # energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)
+    "rho_max",          # the largest density (collapse: time.rho_max_stop ends the run on it)
 )
 INT_COLUMNS = frozenset({"step", "n_active"})
 HEADER = ",".join(COLUMNS) + "\n"

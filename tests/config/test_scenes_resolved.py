@@ -70,7 +70,10 @@ def test_scene_sets_only_what_differs_from_the_defaults(scene):
         section, name = key.split(".")
         without = {s: dict(v) for s, v in raw.items()}
         del without[section][name]
-        default = C.config_to_dict(C.config_from_dict(without, path))[section][name]
+        try:
+            default = C.config_to_dict(C.config_from_dict(without, path))[section][name]
+        except C.InputError:
+            continue                        # the scene needs it (eos.cs0 of a barotropic EOS)
         assert full[section][name] != default, f"{scene}: {key} is the default ({default!r})"
 
 
