@@ -54,7 +54,7 @@ def cli() -> None:
 
 class _ICCommand(click.Command):
     """`gdsph ic NAME --help` also lists generator NAME's parameters with their defaults."""
-    _VALUED = ("-o", "--output", "--nx", "--set")
+    _VALUED = ("-o", "--output", "--nx", "--set", "--param")
 
     def parse_args(self, ctx, args):
         rest = iter(args)
@@ -69,10 +69,15 @@ class _ICCommand(click.Command):
     def format_help(self, ctx, formatter):
         super().format_help(ctx, formatter)
         name = ctx.meta.get("gdsph_ic_name")
-        if name is None:
+        if name is None or name == "convert":
             formatter.write_paragraph()
             formatter.write_text("`gdsph ic NAME --help` lists the parameters of generator NAME "
                                  "with their defaults; `gdsph list` shows every NAME.")
+            formatter.write_paragraph()
+            formatter.write_text("`gdsph ic convert FILE [--param FILE.param] [-o OUT.h5]` converts "
+                                 "a GASOLINE/ChaNGa tipsy binary (and its FILE.smoothlength, "
+                                 "FILE.BField or FILE.BFieldx|y|z, FILE.iord) into an IC file, "
+                                 "in the tipsy run's units (docs/tipsy.md).")
             return
         _generator_help(name, formatter)
 
@@ -138,6 +143,7 @@ def _same_value(a, b) -> bool:
 
 @cli.command("ic", cls=_ICCommand)
 @click.argument("name", metavar="NAME")
+@click.argument("tipsy_file", metavar="[FILE]", required=False)
 @click.option("-o", "--output", "output", metavar="FILE", default=None,
               help="IC file to write (HDF5). Default: NAME.h5 in the current directory.")
 @click.option("--nx", type=int, default=None, metavar="N",
@@ -145,8 +151,23 @@ def _same_value(a, b) -> bool:
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
               help="Set a generator parameter, 'key=value' (value read as YAML); a dotted key "
                    "such as eos.gamma=1.4 sets another config section. Repeatable.")
-def ic_command(name: str, output: str | None, nx: int | None, sets: tuple[str, ...]) -> None:
-    """Build the initial conditions of generator NAME and write them to an HDF5 file."""
+@click.option("--param", "param", metavar="FILE.param", default=None,
+              help="ic convert: the tipsy run's GASOLINE/ChaNGa parameter file (units). "
+                   "Default: FILE.param, or FILE without its suffix + .param.")
+@click.option("--gas-only", is_flag=True,
+              help="ic convert: drop the file's dark and star particles (gdsph evolves gas only).")
+def ic_command(name: str, tipsy_file: str | None, output: str | None, nx: int | None,
+               sets: tuple[str, ...], param: str | None, gas_only: bool) -> None:
+    """Build the initial conditions of generator NAME and write them to an HDF5 file.
+
+    `gdsph ic convert FILE` instead converts the tipsy binary FILE (GASOLINE, ChaNGa).
+    """
+    if name == "convert":
+        _ic_convert(tipsy_file, param, output, gas_only, nx, sets)
+        return
+    if tipsy_file is not None or param is not None or gas_only:
+        raise click.UsageError(f"FILE, --param and --gas-only go with `gdsph ic convert FILE`, "
+                               f"not with generator {name!r}")
     from . import config as C
 
     overrides = [s if "." in s.partition("=")[0] else "ic." + s for s in sets]
@@ -178,6 +199,61 @@ def ic_command(name: str, output: str | None, nx: int | None, sets: tuple[str, .
     write_ic(path, icdata, C.config_to_dict(cfg))
     n = len(icdata.arrays["mass"]) if "mass" in icdata.arrays else len(icdata.arrays["pos"])
     click.echo(f"gdsph: wrote {path}: {name}, {n} particles")
+
+
+def _ic_convert(path: str | None, param: str | None, output: str | None, gas_only: bool,
+                nx, sets) -> None:
+    """`gdsph ic convert FILE`: a tipsy binary as a gdsph IC file (io/tipsy.py)."""
+    if path is None:
+        raise click.UsageError("convert needs the tipsy FILE: gdsph ic convert FILE")
+    if nx is not None or sets:
+        raise click.UsageError("--nx and --set go with a generator, not with convert")
+    from . import config as C
+    from .io import tipsy
+    from .io.snapshot import write_ic
+    _require_file(path)
+    if param is None:
+        param = tipsy.default_param_path(path)
+        if param is None:
+            raise InputError(f"{path}: no {path}.param next to it; expected the run's GASOLINE "
+                             "parameter file (dKpcUnit, dMsolUnit), or give --param FILE.param")
+    icdata, sections = tipsy.to_icdata(path, param, gas_only=gas_only)
+    out = output or os.path.basename(path) + ".h5"
+    cfg = C.config_from_dict({"ic": {"file": os.path.abspath(out)}, **sections},
+                             f"gdsph ic convert {path}", check_files=False)
+    write_ic(out, icdata, C.config_to_dict(cfg))
+    u = sections["units"]
+    dropped = icdata.meta["dropped_dark"] + icdata.meta["dropped_star"]
+    click.echo(f"gdsph: wrote {out}: {icdata.n} gas particles from {path}"
+               + (f" ({dropped} dark and star particles dropped)" if dropped else "")
+               + (f"; B from {icdata.meta['B_from']}" if icdata.meta["B_from"] else ""))
+    click.echo(f"gdsph: run it in the tipsy units: units: {{length_cm: {u['length_cm']:.10g}, "
+               f"mass_g: {u['mass_g']:.10g}, time_s: {u['time_s']:.10g}}}, eos.gamma "
+               f"{sections['eos']['gamma']:.10g}")
+
+
+@cli.command("convert")
+@click.argument("snapshot", metavar="SNAPSHOT")
+@click.option("--to", "fmt", required=True, type=click.Choice(["tipsy"]),
+              help="Format to write: tipsy (standard big-endian binary, gas only).")
+@click.option("-o", "--output", "output", metavar="OUT", default=None,
+              help="File to write; OUT.smoothlength, OUT.iord, OUT.BField and OUT.param go "
+                   "next to it. Default: SNAPSHOT's name with .tipsy for .h5, in the current "
+                   "directory.")
+def convert_command(snapshot: str, fmt: str, output: str | None) -> None:
+    """Write SNAPSHOT (or an IC file) for GASOLINE/ChaNGa tools: a tipsy binary, its auxiliary
+    arrays and a .param with the units (dKpcUnit, dMsolUnit) of the snapshot; physical values
+    are preserved (docs/tipsy.md)."""
+    _require_file(snapshot)
+    from .io import tipsy
+    from .io.snapshot import read_snapshot
+    snap = read_snapshot(snapshot)
+    out = output or os.path.splitext(os.path.basename(snapshot))[0] + ".tipsy"
+    try:
+        written = tipsy.write_from_snapshot(snap, out)
+    except OSError as e:
+        raise InputError(f"{out}: cannot write ({e.strerror})") from None
+    click.echo(f"gdsph: wrote {', '.join(written)}: {snap.n} gas particles")
 
 
 @cli.command("run")
