@@ -227,9 +227,9 @@ def _ic_convert(path: str | None, param: str | None, output: str | None, gas_onl
     click.echo(f"gdsph: wrote {out}: {icdata.n} gas particles from {path}"
                + (f" ({dropped} dark and star particles dropped)" if dropped else "")
                + (f"; B from {icdata.meta['B_from']}" if icdata.meta["B_from"] else ""))
-    click.echo(f"gdsph: run it in the tipsy units: units: {{length_cm: {u['length_cm']:.10g}, "
-               f"mass_g: {u['mass_g']:.10g}, time_s: {u['time_s']:.10g}}}, eos.gamma "
-               f"{sections['eos']['gamma']:.10g}")
+    click.echo(f"gdsph: code units = the tipsy run's (gdsph run --ic takes them from the file): "
+               f"length_cm {u['length_cm']:.10g}, mass_g {u['mass_g']:.10g}, time_s "
+               f"{u['time_s']:.10g}; dConstGamma {sections['eos']['gamma']:.10g} (set eos.gamma)")
 
 
 @cli.command("convert")

@@ -36,6 +36,7 @@ from .atomic import atomic_path
 GAS_COLUMNS = ("mass", "x", "y", "z", "vx", "vy", "vz", "rho", "temp", "hsmooth", "metals", "phi")
 DARK_COLUMNS = ("mass", "x", "y", "z", "vx", "vy", "vz", "eps", "phi")
 STAR_COLUMNS = ("mass", "x", "y", "z", "vx", "vy", "vz", "metals", "tform", "eps", "phi")
+KPC_CM = 1.0e3 * U.PC_CM
 HEADER_BYTES = 28                  # double + 5 int32; the standard header pads it to 32
 _EXPECTED = ("a tipsy binary (header: double time, int32 n, ndim, ngas, ndark, nstar[, pad]; "
              "then 12, 9, 11 float32 per gas, dark, star particle)")
@@ -233,11 +234,11 @@ class GasolineUnits:
 
     @property
     def length_cm(self) -> float:
-        return self.kpc * U.KPC_CM
+        return self.kpc * KPC_CM
 
     @property
     def mass_g(self) -> float:
-        return self.msol * U.M_SUN_G
+        return self.msol * U.MSUN_G
 
     @property
     def time_s(self) -> float:
@@ -261,7 +262,7 @@ class GasolineUnits:
 
     @classmethod
     def from_cgs(cls, length_cm: float, mass_g: float) -> "GasolineUnits":
-        return cls(length_cm / U.KPC_CM, mass_g / U.M_SUN_G)
+        return cls(length_cm / KPC_CM, mass_g / U.MSUN_G)
 
 
 @dataclass
@@ -299,12 +300,12 @@ def run_params(path: str) -> RunParams:
 
 def temperature_to_u(temp, gamma: float, mu: float, units: GasolineUnits) -> np.ndarray:
     """Specific internal energy in code units, u = k T / ((gamma - 1) mu m_H)."""
-    return np.asarray(temp) * (U.K_B / ((gamma - 1.0) * mu * U.M_H)) / units.velocity_cm_s ** 2
+    return np.asarray(temp) * (U.K_B_CGS / ((gamma - 1.0) * mu * U.M_H_G)) / units.velocity_cm_s ** 2
 
 
 def u_to_temperature(u_cgs, gamma: float, mu: float) -> np.ndarray:
     """T (K) of a specific internal energy in erg/g."""
-    return np.asarray(u_cgs) * (gamma - 1.0) * mu * U.M_H / U.K_B
+    return np.asarray(u_cgs) * (gamma - 1.0) * mu * U.M_H_G / U.K_B_CGS
 
 
 # ---------------------------------------------------------------------------

@@ -17,12 +17,12 @@ from gdsph_cli.errors import InputError
 from gdsph_cli.io import tipsy
 from gdsph_cli.io.snapshot import read_snapshot, write_snapshot
 
-# by hand: G (CODATA 2018), GM_sun (IAU 2015), pc = 648000/pi au, k_B, m_H = 1.00782503223 u
+# by hand: G (CODATA 2018), GM_sun (IAU 2015), pc = 648000/pi au, k_B, m_H as gdsph takes it
 G = 6.67430e-8
 MSUN = 1.3271244e26 / G                       # 1.98841e33 g
 PC = 648000.0 / math.pi * 1.495978707e13      # 3.0857e18 cm
 KB = 1.380649e-16
-MH = 1.00782503223 * 1.66053906660e-24
+MH = 1.6735575e-24
 V_U = math.sqrt(G * MSUN / PC)                # 6.558e3 cm/s = 0.0656 km/s
 T_U = PC / V_U
 B_U = math.sqrt(4.0 * math.pi * MSUN / PC ** 3) * V_U   # sqrt(4 pi rho_u) v_u, gauss
@@ -247,11 +247,13 @@ def test_run_takes_a_step_from_a_converted_tipsy_file(tmp_path, monkeypatch):
     write_by_hand("lat", gas, bo="<", pad=False)
     (tmp_path / "lat.param").write_text(PARAM + "bPeriodic = 1\n")
     assert main("ic", "convert", "lat", "-o", "lat.h5") == 0
-    units = read_snapshot("lat.h5").cfg["units"]
-    params = {"ic": {"generator": "sod"}, "units": units, "eos": {"gamma": 1.4},
+    params = {"ic": {"generator": "sod"}, "eos": {"gamma": 1.4},     # units: the file's
               "sph": {"kernel": "cubic", "neighbours": 58}, "parallel": {"threads": 1},
               "time": {"t_end": 1.0, "max_steps": 1}, "output": {"dir": "out"}}
     (tmp_path / "p.yaml").write_text(yaml.safe_dump(params))
     assert main("run", "p.yaml", "--ic", "lat.h5", "-q") == 0
     rows = (tmp_path / "out" / "log.csv").read_text().splitlines()
     assert len(rows) >= 3                                      # header, step 0, step 1
+    used = yaml.safe_load((tmp_path / "out" / "used_params.yaml").read_text())["units"]
+    assert used["length_cm"] == pytest.approx(PC, rel=1e-12)
+    assert used["time_s"] == pytest.approx(T_U, rel=1e-12)
