@@ -68,10 +68,6 @@ class Solver:
         if sch.periodic_images and not self.periodic.all():
             raise InputError("gravity.boundary: periodic_images needs a box periodic on all three "
                              f"axes, got periodic = {self.periodic.tolist()}; expected isolated")
-        if sch.gravity and self.comm.size > 1:
-            raise InputError(f"gravity.enabled: self-gravity runs on one MPI rank so far, got "
-                             f"{self.comm.size} ranks; expected a serial run (the locally "
-                             f"essential tree, issue 15 item 3, is not built yet)")
 
     # ------------------------------------------------------------------
     def prepare_neighbours(self, sort: bool = True):
@@ -223,19 +219,25 @@ class Solver:
         n = p.n_local
         eps = p.h[:n] if sch.soft_kernel else np.full(n, sch.epsilon)
         kid = sch.kid if sch.soft_kernel else kernels.CUBIC
-        tree = build_tree(p.pos[:n], p.mass[:n], eps, self.cfg.sph.leaf_size)
+        pos, mass, soft, act_src = self._gravity_sources(eps, active)
+        tree = build_tree(pos, mass, soft, self.cfg.sph.leaf_size)
         shifts = periodic_shifts(self.box) if sch.periodic_images else None
-        g, phi, _ = accelerations(tree, active, G=sch.G, theta=sch.theta,
+        g, phi, _ = accelerations(tree, act_src, G=sch.G, theta=sch.theta,
                                   quadrupole=sch.quadrupole, kid=kid, shifts=shifts,
                                   group_size=self.group_size)
+        g, phi = g[:n], phi[:n]
         if sch.soft_kernel:
             # the grad-h term of eps = h (PM07): q = zeta/Omega of the active particles (an
             # inactive neighbour keeps the q of its last force time, physics.md 5.7), the ghosts'
-            # copies, then the pairs. Isolated: periodic ghosts are not sources of zeta (serial only),
-            # but they are density neighbours, so the pair pass takes them.
-            n_src = n if not sch.periodic_images else p.n_total
+            # copies, then the pairs. Isolated: periodic images are not sources of zeta (another
+            # rank's halo copies are), but they are density neighbours, so the pair pass takes them.
+            src = np.ones(p.n_total, dtype=np.bool_)
+            if not sch.periodic_images and self.periodic.any():
+                # an image was shifted by a box length out of [0, L); a halo copy was not
+                x = p.pos[n:p.n_total]
+                src[n:] = np.all((x >= 0.0) & (x < self.box), axis=1)
             gradh_q_pass(sch.kid, sch.sigma, sch.self_fac, p.pos, p.mass, p.h, p.rho, active,
-                         self._nb(), DPH, n_src, p.gq)
+                         self._nb(), DPH, src, p.gq)
             self.halo.refresh(p, ("gq",))
             gradh_force_pass(sch.kid, sch.sigma, sch.G, p.pos, p.mass, p.h, p.gq, active,
                              self._nb(), p.acc)
@@ -246,6 +248,29 @@ class Solver:
         with np.errstate(divide="ignore"):
             dt_acc = sch.eta_acc * np.sqrt(np.minimum(eps[act], p.h[act]) / a)
         p.dt[act] = np.minimum(p.dt[act], dt_acc)
+
+    def _gravity_sources(self, eps, active):
+        """The sources of the tree: every particle of every rank (positions, masses,
+        softenings gathered on each rank, this rank's own first), and the mask of this rank's
+        active ones as targets. Each rank builds the same whole tree and walks it for its own
+        targets only: the replicated-tree scheme, O(N) memory per rank (40 bytes per particle:
+        4 MB at 1e5) and an O(N) build repeated on each rank, for a walk that is split."""
+        p = self.parts
+        n = p.n_local
+        if self.comm.size == 1:
+            return p.pos[:n], p.mass[:n], eps, active
+        rows = np.empty((n, 5))
+        rows[:, :3] = p.pos[:n]
+        rows[:, 3] = p.mass[:n]
+        rows[:, 4] = eps
+        every = self.comm.allgatherv_rows(rows)
+        counts = np.array(self.comm.allgather(n), dtype=np.int64)
+        off = int(counts[:self.comm.rank].sum())
+        every = np.concatenate([every[off:off + n], every[:off], every[off + n:]])
+        act = np.zeros(len(every), dtype=np.bool_)
+        act[:n] = active[:n]
+        return (np.ascontiguousarray(every[:, :3]), np.ascontiguousarray(every[:, 3]),
+                np.ascontiguousarray(every[:, 4]), act)
 
     def _pair_factors(self, vf):
         """Per-particle factors of the symmetric pair passes (sph/forces.pressure_factors)."""

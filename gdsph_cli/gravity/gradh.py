@@ -27,10 +27,10 @@ from .softening import dphi_deps
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def gradh_q_pass(kid, sigma, self_fac, pos, mass, h, rho, active, nb, dph_t, n_src, q):
+def gradh_q_pass(kid, sigma, self_fac, pos, mass, h, rho, active, nb, dph_t, src, q):
     """q_a = zeta_a / Omega_a of the active local particles (PM07). Omega sums every neighbour
-    (it is the density's factor); zeta only the sources of E_pot, b < n_src (isolated gravity in
-    a periodic box: the periodic ghosts are not sources)."""
+    (it is the density's factor); zeta only the sources of E_pot, src[b] (isolated gravity in
+    a periodic box: the periodic images are not sources, another rank's halo copies are)."""
     pstart = nb.pstart
     parts = nb.parts
     cstart = nb.cstart
@@ -61,7 +61,7 @@ def gradh_q_pass(kid, sigma, self_fac, pos, mass, h, rho, active, nb, dph_t, n_s
                 b, r2, dx, dy, dz = neighbour(jj, sel, cand, c0, buf, xa, ya, za)
                 r = math.sqrt(r2)
                 sw += mass[b] * dW_dh(kid, sigma, r, ha)
-                if b < n_src:
+                if src[b]:
                     sp += mass[b] * dphi_deps(dph_t, kid, r, ha)
             dhdrho = -ha / (3.0 * rho[a])
             q[a] = dhdrho * sp / (1.0 - dhdrho * sw)

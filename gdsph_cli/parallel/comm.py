@@ -53,6 +53,9 @@ class SerialComm:
     def alltoall_counts(self, counts: np.ndarray) -> np.ndarray:
         return np.asarray(counts).copy()
 
+    def allgatherv_rows(self, a: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(a).copy()
+
     def gatherv_rows(self, a: np.ndarray, root=0):
         return a
 
@@ -127,6 +130,18 @@ class MPIComm(SerialComm):
         rd = np.concatenate([[0], np.cumsum(rc)[:-1]])
         self.c.Alltoallv([sb, (sc, sd), self.MPI.BYTE], [rb, (rc, rd), self.MPI.BYTE])
         return recv
+
+    def allgatherv_rows(self, a):
+        """Every rank's rows of `a` concatenated in rank order, on every rank (bit-exact)."""
+        a = np.ascontiguousarray(a)
+        n = np.array(self.c.allgather(a.shape[0]), dtype=np.int64)
+        row = int(np.prod(a.shape[1:], dtype=np.int64)) * a.dtype.itemsize
+        counts = n * row
+        disp = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        out = np.empty((int(n.sum()),) + a.shape[1:], dtype=a.dtype)
+        self.c.Allgatherv(a.view(np.uint8).reshape(-1),
+                          [out.view(np.uint8).reshape(-1), (counts, disp), self.MPI.BYTE])
+        return out
 
     def gatherv_rows(self, a, root=0):
         """Concatenate every rank's rows of `a` on `root` (rank order); None elsewhere."""

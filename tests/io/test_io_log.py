@@ -8,7 +8,7 @@ from gdsph_cli.errors import InputError
 from gdsph_cli.io.log import COLUMNS, LogWriter, read_log
 
 EXPECTED = ("time,step,dt,n_active,E_kin,E_therm,E_mag,E_pot,E_tot,px,py,pz,Lx,Ly,Lz,"
-            "divB_mean,divB_max,wall_s,updates_per_s,E_clean,W_tensile,E_psi")
+            "divB_mean,divB_max,wall_s,updates_per_s,E_clean,W_tensile,E_psi,rho_max")
 
 
 def _row(step, rng):

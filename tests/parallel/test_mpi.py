@@ -303,18 +303,56 @@ def test_two_file_checkpoint_restarts_on_one_and_three_ranks(layouts, tmp_path):
         print("restart on", ranks, "ranks from 2 files: bit for bit the single-file restart")
 
 
-def test_gravity_on_two_ranks_is_refused_in_one_line(tmp_path):
-    """Self-gravity has no locally essential tree yet (issue 15 item 3): a 2-rank run with
-    gravity stops at start-up with one line naming gravity.enabled and exit status 2, rather
-    than summing only each rank's own particles."""
-    f = tmp_path / "grav.yaml"
-    f.write_text(yaml.safe_dump({"ic": {"generator": "cold-sphere", "nx": 12},
-                                 "sph": {"kernel": "cubic", "neighbours": 58},
-                                 "gravity": {"enabled": True, "G": 1.0},
-                                 "time": {"max_steps": 2}}))
-    cmd = [MPIEXEC, "-n", "2", GDSPH, "run", str(f), "-o", str(tmp_path / "out"), "--quiet"]
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2, r.stderr
-    lines = [x for x in r.stderr.splitlines() if x.strip()]
-    assert lines and all(x == lines[0] for x in lines)      # one line (each rank may print it)
-    assert "gravity.enabled" in lines[0] and "Traceback" not in r.stderr
+GRAVITY = {
+    # isolated, non-periodic box, block time-steps: Evrard's sphere (the grad-h term, rungs)
+    "evrard": {"ic": {"generator": "evrard", "nx": 14}, "gravity": {"enabled": True, "G": 1.0},
+               "time": {"block_steps": True}},
+    # the periodic cloud with its 26 images, MHD, the barotropic EOS: the shipped scene at nx 10
+    "cloud": "cloud",
+}
+
+
+def _acc_error(a, b):
+    """|a_1 - a_2| / |a_1| per particle, matched by ParticleIDs."""
+    ia, ib = np.argsort(a.arrays["ids"]), np.argsort(b.arrays["ids"])
+    x, y = a.arrays["acc"][ia], b.arrays["acc"][ib]
+    return np.linalg.norm(x - y, axis=1) / np.linalg.norm(x, axis=1)
+
+
+@pytest.mark.parametrize("scene", ["evrard", pytest.param("cloud", marks=pytest.mark.slow)])
+def test_gravity_ranks_agree_with_serial(tmp_path, scene):
+    """Self-gravity on 2 ranks: every rank builds the whole tree from the gathered sources and
+    walks it for its own particles. The walk groups a rank's own targets, so the multipoles
+    accepted differ from the serial walk's: the two runs are two samples of the tree's error
+    (median 5e-4 at theta 0.5, docs/gravity.md), not round-off copies. At t = 0 the accelerations
+    agree to that error (median < 1e-3, 99 % < 1e-2), and after 20 steps (the cloud: 50) the
+    density field too (median |rho_1 - rho_2| / rho < 1e-3)."""
+    from gdsph_cli.io.snapshot import read_snapshot
+    spec = GRAVITY[scene]
+    steps = 50 if scene == "cloud" else 20
+    if spec == "cloud":
+        d = yaml.safe_load(open(os.path.join(os.path.dirname(__file__), "..", "..", "gdsph_cli",
+                                             "params", "cloud.yaml")))
+        d["ic"]["nx"] = 10
+    else:
+        d = {k: dict(v) for k, v in spec.items()}
+    d.setdefault("sph", {}).update({"kernel": "cubic", "neighbours": 58})
+    d.setdefault("time", {}).update({"max_steps": steps})
+    d["parallel"] = {"threads": 1}
+    d.setdefault("output", {}).update({"dir": str(tmp_path / "unused"), "fields": "all"})
+    f = tmp_path / f"{scene}.yaml"
+    f.write_text(yaml.safe_dump(d))
+    out = {}
+    for ranks in (1, 2):
+        out[ranks] = tmp_path / f"out{ranks}"
+        _run(["run", str(f), "-o", str(out[ranks])], ranks, timeout=900)
+    s1, s2 = (read_snapshot(str(out[r] / "snapshot_0000.h5")) for r in (1, 2))
+    e = _acc_error(s1, s2)
+    print(scene, "t = 0: |da|/|a| median %.2e, 99%% %.2e" % (np.median(e), np.percentile(e, 99)))
+    assert np.median(e) < 1e-3 and np.percentile(e, 99) < 1e-2
+    a, b = _last_checkpoint(out[1]), _last_checkpoint(out[2])
+    assert a.state["step"] == b.state["step"] == steps
+    ia, ib = np.argsort(a.arrays["ids"]), np.argsort(b.arrays["ids"])
+    drho = np.abs(a.arrays["rho"][ia] - b.arrays["rho"][ib]) / a.arrays["rho"][ia]
+    print(scene, f"after {steps} steps: |drho|/rho median %.2e, max %.2e" % (np.median(drho), drho.max()))
+    assert np.median(drho) < 1e-3
