@@ -472,6 +472,47 @@ def render_command(snapshot: str, field: str, slice_: str | None, project: str |
     click.echo(f"gdsph: wrote {output}: {field}, {where}, {image.shape[1]}x{image.shape[0]} pixels")
 
 
+@cli.command("cloud")
+@click.argument("snapshots", metavar="SNAPSHOT [SNAPSHOT ...]", nargs=-1, required=True)
+@click.option("-o", "--output", "output", required=True, metavar="FIG.png",
+              help="Figure to write (PNG): five rows of slices, one column per SNAPSHOT.")
+@click.option("--extent-au", type=float, default=2000.0, show_default=True, metavar="AU",
+              help="Width of each slice about the centre (AU).")
+@click.option("--title", "titles", multiple=True, metavar="T",
+              help="Column title, once per SNAPSHOT in order (e.g. 'GDSPH nx=25'). Default: the "
+                   "file names.")
+@click.option("--res", type=int, default=256, show_default=True, metavar="N",
+              help="Pixels along each side of a slice.")
+def cloud_command(snapshots: tuple[str, ...], output: str, extent_au: float,
+                  titles: tuple[str, ...], res: int) -> None:
+    """Slices of cloud-collapse snapshots as the paper's Figs. 11-14: face-on density, and through
+    the rotation axis density, radial velocity, |B_pol| and |J|, centred on the densest gas
+    (analysis/cloud_figure.py, docs/cloud.md). Prints each snapshot's diagnostics."""
+    for s in snapshots:
+        _require_file(s)
+    if titles and len(titles) != len(snapshots):
+        raise InputError(f"--title: given {len(titles)} times for {len(snapshots)} snapshots; "
+                         "expected one per SNAPSHOT or none")
+    if not extent_au > 0.0:
+        raise InputError(f"--extent-au {extent_au:g}: expected a positive width in AU")
+    if not 2 <= res <= 4096:
+        raise InputError(f"--res {res}: expected a number of pixels from 2 to 4096")
+    from .analysis import cloud as CL
+    from .analysis.cloud_figure import cloud_figure
+    from .io.snapshot import read_snapshot
+    snaps = [read_snapshot(s) for s in snapshots]
+    for s, p in zip(snaps, snapshots):
+        CL.require_cloud(s, p)
+    try:
+        cloud_figure(snaps, output, titles=titles or None, extent_au=extent_au, res=res,
+                     paths=list(snapshots))
+    except ValueError as e:
+        raise InputError(f"{output}: {e}") from None
+    for s, p in zip(snaps, snapshots):
+        click.echo("\n".join([f"{p}:"] + CL.diagnose(s, path=p).lines()))
+    click.echo(f"gdsph: wrote {output}: 5 rows x {len(snaps)} columns, {extent_au:g} AU across")
+
+
 @cli.command("plot")
 @click.argument("log_csv", metavar="LOG.csv")
 @click.option("--y", "ys", multiple=True, required=True, metavar="COLUMN",

@@ -58,7 +58,7 @@ def test_every_option_documented_in_help():
             if p.param_type_name == "argument":
                 assert p.human_readable_name in h.stdout, (name, p.name)
     assert set(cli_mod.cli.commands) == {"ic", "run", "restart", "info", "list", "render", "plot",
-                                         "profile", "params", "convert"}
+                                         "profile", "params", "convert", "cloud"}
 
 
 def test_bare_gdsph_shows_help():

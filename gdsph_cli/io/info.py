@@ -130,4 +130,9 @@ def summary(path: str) -> str:
                 raise InputError(f"{path}: neither a checkpoint nor a snapshot (no Header group); expected {_EXPECTED}")
         except (OSError, KeyError) as e:
             raise InputError(f"{path}: unreadable ({h5util.first_line(e)}); expected {_EXPECTED}") from None
+        scene = ((h5util.read_config(f, path) or {}).get("ic") or {}).get("generator") \
+            if "Header" in f and VERSION_ATTR not in f.attrs else None
+    if scene == "cloud":              # a cloud run's snapshot: its collapse diagnostics
+        from ..analysis.cloud import info_lines
+        lines += info_lines(path)
     return "\n".join(lines)
