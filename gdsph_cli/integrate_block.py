@@ -111,18 +111,26 @@ def assign_rungs(solver, clock: Clock, starting) -> int:
         raise SimulationError(f"block time-steps: a particle needs a step below dt_base / "
                               f"2^{MAX_RUNG} (dt_base {clock.dt_base:.3e})")
     rung = p.rung
+    before = rung[:n].copy()
     rung[:n][starting] = np.maximum(r, aligned_rung(ti))
     p.tick0[:n][starting] = ti
     p.tick1[:n][starting] = ti + length(rung[:n][starting])
     woken = np.zeros(n, dtype=np.bool_)
     nmax = np.empty(n, dtype=np.int64)
+    # the sweeps look only where a rung changed (sph/limiter.py): the starting particles, the
+    # ones bumped or woken in the sweep before, and the ghosts whose copies changed
+    changed = np.zeros(p.n_total, dtype=np.bool_)
+    changed[:n] = starting | (rung[:n] != before)
     for _ in range(LIMITER_SWEEPS):
+        ghost_before = rung[n:p.n_total].copy()
         solver.halo.refresh(p, ("rung",))
-        neighbour_max_rung(p.pos, p.h, rung, solver._nb(), nmax)
+        changed[n:] = rung[n:p.n_total] != ghost_before
+        neighbour_max_rung(p.pos, p.h, rung, solver._nb(), changed, nmax)
         req = nmax - LIMITER_RUNGS
         bump = req > rung[:n]
         if not solver.comm.allreduce_max(int(bump.any())):
             break
+        changed[:n] = bump
         s = bump & starting
         rung[:n][s] = req[s]
         p.tick1[:n][s] = ti + length(req[s])

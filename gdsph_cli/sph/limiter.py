@@ -15,8 +15,9 @@ from .pairs import load_leaf, select_pairs
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def neighbour_max_rung(pos, h, rung, nb, out):
-    """out[a] = max(rung[a], max over a's neighbours of rung[b]) for every local a."""
+def neighbour_max_rung(pos, h, rung, nb, changed, out):
+    """out[a] = max(rung[a], max over a's neighbours of rung[b]) for every local a of a leaf
+    whose candidates include a ``changed`` particle (local or ghost); rung[a] elsewhere."""
     pstart = nb.pstart
     parts = nb.parts
     cstart = nb.cstart
@@ -30,6 +31,18 @@ def neighbour_max_rung(pos, h, rung, nb, out):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
+        # only a leaf that sees a changed rung among its candidates can need a bump: the
+        # others satisfied the limiter after its last sweep (up to motion since, which the next
+        # change nearby catches), so out = rung there
+        seen = False
+        for jj in range(nc):
+            if changed[cand[c0 + jj]]:
+                seen = True
+                break
+        if not seen:
+            for k in range(pstart[il], pstart[il + 1]):
+                out[parts[k]] = rung[parts[k]]
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         for k in range(pstart[il], pstart[il + 1]):
             a = parts[k]
