@@ -257,3 +257,48 @@ def test_run_takes_a_step_from_a_converted_tipsy_file(tmp_path, monkeypatch):
     used = yaml.safe_load((tmp_path / "out" / "used_params.yaml").read_text())["units"]
     assert used["length_cm"] == pytest.approx(PC, rel=1e-12)
     assert used["time_s"] == pytest.approx(T_U, rel=1e-12)
+
+
+def test_cloud_in_gasoline_units(tmp_path):
+    """Issue 16's acceptance: the cloud of the paper's Sect. 4 written as a GASOLINE set-up would
+    write it (1 pc, 1 Msun, G = 1; box centred on the origin; B in GASOLINE's unit) converts to
+    the cloud in cgs: 1 Msun in the sphere (g), a 0.15 pc box (cm), v = Omega z x r with
+    P = 4.7e5 yr (cm/s), B_z = 607.2 uG / mu at mu = 10 (gauss). Everything by hand here."""
+    yr = 3.15576e7
+    R, L = 0.015, 0.15                                  # pc = the length unit
+    k = np.arange(-6, 6) + 0.5
+    g3 = np.stack(np.meshgrid(k, k, k, indexing="ij"), -1).reshape(-1, 3) * (2 * R / 12)
+    ball = g3[np.einsum("ij,ij->i", g3, g3) < R * R]
+    n = len(ball)
+    omega = 2 * math.pi / (4.7e5 * yr) * T_U            # rad per GASOLINE time unit
+    gas = np.zeros((n, 12), dtype=np.float32)
+    gas[:, 0] = 1.0 / n                                 # Msun
+    gas[:, 1:4] = ball
+    gas[:, 4] = -omega * ball[:, 1]
+    gas[:, 5] = omega * ball[:, 0]
+    gas[:, 7] = 1.0 / (4 / 3 * math.pi * R ** 3)
+    gas[:, 8] = 10.0
+    gas[:, 9] = 1e-3
+    path = tmp_path / "cloud.std"
+    write_by_hand(path, gas)
+    B_gauss = 607.2e-6 / 10.0
+    aux_by_hand(tmp_path / "cloud.std.BFieldz", np.full(n, B_gauss / B_U))
+    aux_by_hand(tmp_path / "cloud.std.BFieldx", np.zeros(n))
+    aux_by_hand(tmp_path / "cloud.std.BFieldy", np.zeros(n))
+    param = tmp_path / "cloud.param"
+    param.write_text(PARAM + f"bPeriodic = 1\ndPeriod = {L}\n")
+    ic, sections = tipsy.to_icdata(str(path), str(param))
+    u = sections["units"]
+    v_u = u["length_cm"] / u["time_s"]
+    assert ic.arrays["mass"].sum() * u["mass_g"] == pytest.approx(1.98841e33, rel=1e-6)
+    assert np.allclose(ic.box * u["length_cm"], 0.15 * PC, rtol=1e-6)
+    centre = 0.5 * ic.box
+    r = (ic.arrays["pos"] - centre) * u["length_cm"]                       # cm
+    om = 2 * math.pi / (4.7e5 * yr)                                         # s^-1
+    assert np.allclose(ic.arrays["vel"][:, 0] * v_u, -om * r[:, 1], rtol=1e-5, atol=1e-3)
+    assert np.allclose(ic.arrays["vel"][:, 1] * v_u, om * r[:, 0], rtol=1e-5, atol=1e-3)
+    # B in gauss: code B x sqrt(4 pi P_u) of the converted run's units
+    from gdsph_cli.units import UnitSystem
+    gauss = UnitSystem(u["length_cm"], u["mass_g"], u["time_s"]).gauss
+    assert np.allclose(ic.arrays["B"][:, 2] * gauss, 60.72e-6, rtol=1e-5)
+    assert np.allclose(ic.arrays["B"][:, :2], 0.0)
