@@ -22,7 +22,7 @@ import numba
 from numba import njit, prange
 
 from ..kernels import dW_dh, g_r
-from ..sph.pairs import load_leaf, neighbour, select_gather, select_pairs
+from ..sph.pairs import any_active, load_leaf, neighbour, select_gather, select_pairs
 from .softening import dphi_deps
 
 
@@ -44,6 +44,8 @@ def gradh_q_pass(kid, sigma, self_fac, pos, mass, h, rho, active, nb, dph_t, src
         sel = scratch_i[tid]
         c0 = cstart[il]
         c1 = cstart[il + 1]
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         for k in range(pstart[il], pstart[il + 1]):
             a = parts[k]
@@ -85,6 +87,8 @@ def gradh_force_pass(kid, sigma, G, pos, mass, h, q, active, nb, acc):
         sel = scratch_i[tid]
         c0 = cstart[il]
         c1 = cstart[il + 1]
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         for k in range(pstart[il], pstart[il + 1]):
             a = parts[k]

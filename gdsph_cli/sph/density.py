@@ -20,7 +20,7 @@ from numba import njit, prange
 
 from ..kernels import W, W_dWdh, dW_dh, g_r
 from .diffusion import turbulent_D
-from .pairs import load_leaf, neighbour, select_gather
+from .pairs import any_active, load_leaf, neighbour, select_gather
 from .viscosity import cd_alpha, limiter_xi, shock_indicator
 
 
@@ -58,6 +58,8 @@ def density_pass(core, step, hrho, nb):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         hcap = 0.5 * rcand[il]
         for k in range(pstart[il], pstart[il + 1]):
@@ -173,6 +175,8 @@ def gradient_pass(core, fac, step, nb, visc, diff, mhd):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         dvdx = scratch_m[tid]            # per-thread buffer: no allocation in the loop
         for k in range(pstart[il], pstart[il + 1]):

@@ -33,7 +33,7 @@ from ..mhd.resistivity import resistivity_pair, vsig_B
 from ..mhd.stress import tension_pair
 from ..mhd.tensile import borve_factor, tensile_pair
 from .ideal import pdv_pair
-from .pairs import antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
+from .pairs import any_active, antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
 from .viscosity import av_pi
 
 
@@ -157,6 +157,8 @@ def force_pass(core, fac, step, nb, visc, diff, mhd, clean):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         for k in range(pstart[il], pstart[il + 1]):
             a = parts[k]

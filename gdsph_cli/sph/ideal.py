@@ -27,7 +27,7 @@ import numba
 from numba import njit, prange
 
 from ..mhd.induction import induction_pair
-from .pairs import antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
+from .pairs import any_active, antisym_weight, grad_wbar_and_plain, load_leaf, neighbour, select_pairs
 
 
 @njit(inline="always", cache=True, error_model="numpy")
@@ -74,6 +74,8 @@ def ideal_rates_pass(core, fac, step, nb, mhd):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
+        if not any_active(parts, pstart[il], pstart[il + 1], active):
+            continue
         load_leaf(cand, c0, c1, pos, h, buf)
         for k in range(pstart[il], pstart[il + 1]):
             a = parts[k]

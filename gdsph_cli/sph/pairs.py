@@ -32,6 +32,16 @@ def scratch_for(nd) -> Scratch:
     return Scratch(mc)
 
 
+@njit(inline="always", cache=True)
+def any_active(parts, k0, k1, active) -> bool:
+    """Whether leaf particles parts[k0:k1] include an active one: a pass skips the others'
+    leaves before loading their candidates (block time-steps: a sub-step has few)."""
+    for k in range(k0, k1):
+        if active[parts[k]]:
+            return True
+    return False
+
+
 @njit(inline="always", cache=True, error_model="numpy")
 def load_leaf(cand, c0, c1, pos, h, buf):
     """Copy the candidates' x, y, z and (2h)^2 into buf[0:4, :nc]."""
