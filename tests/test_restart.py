@@ -16,12 +16,15 @@ from gdsph_cli.io.checkpoint import read_checkpoint
     # a Sedov blast with block time-steps: rungs 0-6 by step 10, in mid base step
     {"generator": "sedov", "nx": 12, "block_steps": True},
     # self-gravity (tree + grad-h term) with block time-steps: the Evrard collapse (issue 15)
-    {"generator": "evrard", "nx": 12, "block_steps": True, "gravity": True},
+    # (issue 15's acceptance: 40 steps straight = 20 + restart + 20)
+    {"generator": "evrard", "nx": 12, "block_steps": True, "gravity": True, "steps": 40},
 ])
 def test_restart_bit_for_bit(tmp_path, scene):
     scene = dict(scene)
     block = scene.pop("block_steps", False)
     gravity = scene.pop("gravity", False)
+    total = scene.pop("steps", 20)
+    half = total // 2
     base = {"ic": scene, "sph": {"kernel": "cubic", "neighbours": 58},
             "time": {"t_end": 5.0, "max_steps": 20, "block_steps": block}}
     if gravity:
@@ -33,19 +36,19 @@ def test_restart_bit_for_bit(tmp_path, scene):
         return config_mod.config_from_dict(d, "<test>")
 
     straight = tmp_path / "straight"
-    assert driver.run(cfg(straight, 20), outdir=str(straight), quiet=True) == 0
+    assert driver.run(cfg(straight, total), outdir=str(straight), quiet=True) == 0
     split = tmp_path / "split"
-    assert driver.run(cfg(split, 10), outdir=str(split), quiet=True) == 0
+    assert driver.run(cfg(split, half), outdir=str(split), quiet=True) == 0
     ck10 = split / "checkpoint_0000.h5"
-    assert read_checkpoint(str(ck10)).state["step"] == 10
+    assert read_checkpoint(str(ck10)).state["step"] == half
     if block:       # inside a base step the particles are at different times: no switching
         with pytest.raises(InputError, match="time.block_steps must stay true"):
             driver.restart(str(ck10), ["time.block_steps=false"], quiet=True)
-    assert driver.restart(str(ck10), ["time.max_steps=20"], quiet=True) == 0
+    assert driver.restart(str(ck10), [f"time.max_steps={total}"], quiet=True) == 0
 
     a = read_checkpoint(str(straight / "checkpoint_0000.h5"))
     b = read_checkpoint(str(split / "checkpoint_0001.h5"))
-    assert a.state["step"] == b.state["step"] == 20
+    assert a.state["step"] == b.state["step"] == total
     assert a.state["time"] == b.state["time"]
     if block:
         assert 0 < b.state["block_ti"] < 2 ** 40          # stopped inside a base step

@@ -356,3 +356,25 @@ def test_gravity_ranks_agree_with_serial(tmp_path, scene):
     drho = np.abs(a.arrays["rho"][ia] - b.arrays["rho"][ib]) / a.arrays["rho"][ia]
     print(scene, f"after {steps} steps: |drho|/rho median %.2e, max %.2e" % (np.median(drho), drho.max()))
     assert np.median(drho) < 1e-3
+
+
+def test_gravity_checkpoint_restarts_on_another_rank_count(tmp_path):
+    """Evrard with gravity and block time-steps: 10 steps on 2 ranks, checkpoint, 10 more on 1
+    rank, against 20 steps on 1 rank: the same state to the tree's error (the walk's groups
+    differ with the rank count; median |drho|/rho < 1e-3), the same step and clock."""
+    d = {k: dict(v) for k, v in GRAVITY["evrard"].items()}
+    d["sph"] = {"kernel": "cubic", "neighbours": 58}
+    d["time"].update({"max_steps": 20})
+    d["parallel"] = {"threads": 1}
+    f = tmp_path / "ev.yaml"
+    f.write_text(yaml.safe_dump(d))
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    _run(["run", str(f), "-o", str(straight)], 1)
+    _run(["run", str(f), "-o", str(split), "--set", "time.max_steps=10"], 2)
+    _run(["restart", str(split / "checkpoint_0000.h5"), "--set", "time.max_steps=20"], 1)
+    a, b = _last_checkpoint(straight), _last_checkpoint(split)
+    assert a.state["step"] == b.state["step"] == 20
+    ia, ib = np.argsort(a.arrays["ids"]), np.argsort(b.arrays["ids"])
+    drho = np.abs(a.arrays["rho"][ia] - b.arrays["rho"][ib]) / a.arrays["rho"][ia]
+    print("2 ranks -> restart on 1: |drho|/rho median %.2e, max %.2e" % (np.median(drho), drho.max()))
+    assert np.median(drho) < 1e-3
