@@ -117,14 +117,19 @@ def assign_rungs(solver, clock: Clock, starting) -> int:
     p.tick1[:n][starting] = ti + length(rung[:n][starting])
     woken = np.zeros(n, dtype=np.bool_)
     nmax = np.empty(n, dtype=np.int64)
-    # the sweeps look only where a rung changed (sph/limiter.py): the starting particles, the
-    # ones bumped or woken in the sweep before, and the ghosts whose copies changed
+    # the sweeps look only where a rung was set (sph/limiter.py): the starting particles, the
+    # ones bumped or woken in the sweep before, and the ghosts whose owners are either (a ghost
+    # carries tick0: its owner starts now if tick0 == ti)
     changed = np.zeros(p.n_total, dtype=np.bool_)
     changed[:n] = starting | (rung[:n] != before)
+    first = True
     for _ in range(LIMITER_SWEEPS):
         ghost_before = rung[n:p.n_total].copy()
-        solver.halo.refresh(p, ("rung",))
+        solver.halo.refresh(p, ("rung", "tick0"))
         changed[n:] = rung[n:p.n_total] != ghost_before
+        if first:
+            changed[n:] |= p.tick0[n:p.n_total] == ti
+            first = False
         neighbour_max_rung(p.pos, p.h, rung, solver._nb(), changed, nmax)
         req = nmax - LIMITER_RUNGS
         bump = req > rung[:n]

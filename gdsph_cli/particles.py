@@ -81,7 +81,7 @@ FIELDS: tuple[FieldSpec, ...] = (
               "-Bhat B (div B)^sym / rho: the tensile correction's share of dv/dt (physics.md 5.3)"),
     # --- block time-steps (physics.md 9.3): the integer timeline of the base step -----------
     FieldSpec("rung", 1, I8, "block", True, "time-step rung r: dt = dt_base / 2^r"),
-    FieldSpec("tick0", 1, I8, "block", False, "tick at which the particle's current step began"),
+    FieldSpec("tick0", 1, I8, "block", True, "tick at which the particle's current step began"),
     FieldSpec("tick1", 1, I8, "block", False, "tick at which it ends (its next force time)"),
     # --- self-gravity (physics.md 5.7) ------------------------------------
     FieldSpec("phi", 1, F8, "gravity", False, "gravitational potential per unit mass"),

@@ -9,14 +9,16 @@ B0 z from the mass-to-flux ratio ``mu`` in units of the critical one (physics.md
 ``mu: .inf`` gives B = 0 (the hydro run). The parameters are physical (the unit is in the key's
 name); the particles are written in the scene's code units ``CloudUnits``: L_u = 0.015 pc,
 M_u = 1 Msun, G = 1 (so t_u = sqrt(L_u^3 / (G M_u)) = 2.74e4 yr, rho_c = 3/(4 pi), t_ff = 1.11,
-B0(mu = 10) = 0.80: every value O(1)), which a run of the scene takes as its ``units``.
+B0(mu = 10) = 0.0714: every value O(1)), which a run of the scene takes as its ``units``.
 
 Particles have equal masses. The medium is a cubic lattice of n_m^3 points that tiles the box
 (n_m the integer nearest to the box over the spacing that the contrast asks for), with the ball
 removed; the cloud is a cubic lattice (or a cut of the shipped glass) about (density_contrast)^(1/3)
-times finer, cut to the ball, its spacing adjusted until the ball holds the number of points that
-gives the contrast with equal masses (to 0.2 %); so n_cloud is nx^3 to within the rounding of n_m
-(the paper's nx = 50: 44^3 in the box, 50^3-ish in the cloud). The IC records what it
+times finer, cut to the ball, its spacing adjusted so that the ball holds about the number of
+points that gives the contrast with equal masses (at most 8 corrections of the spacing; the last
+is kept). A ball cut from a lattice gains whole shells of points at a time, so the contrast is
+met only to a shell: 376 at nx = 12, 363 at 25, 360.0 at 50 (the header's ``contrast``); n_cloud is nx^3 to within the rounding of n_m (the paper's
+nx = 50: 44^3 in the box, 50^3-ish in the cloud). The IC records what it
 made (n_cloud, n_medium, the contrast it got, rho_c, t_ff, B0 in uG) in its header.
 """
 from __future__ import annotations

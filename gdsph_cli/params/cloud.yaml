@@ -4,13 +4,13 @@
 # default). The run stops when the densest gas reaches 1e-12 g/cm^3 (jet launching, at
 # ~1.05-1.3 t_ff; t_ff = 3.04e4 yr), or at t_end. The generator's code units: 0.015 pc, 1 Msun,
 # G = 1 (t_ff = 1.11); values here are in physical units.
-# nx = 25 (the default): ~25^3 in the cloud, 25,800 particles; the paper's 50^3: --set ic.nx=50.
+# nx = 25 (the default): 16,176 in the cloud, 26,768 in all; the paper's 50^3: --set ic.nx=50.
 ic:
   generator: cloud
 eos:
   type: barotropic          # P = cs0^2 rho (1 + (rho/rho0)^(4/3))^(1/2), physics.md 11.1
   cs0: 0.2 km/s               # isothermal sound speed of the cold gas
-  rho0: 1e-14 g/cm^3          # where the gas turns adiabatic (gamma = 7/3 above it)
+  rho0: 1e-14 g/cm^3          # where the gas stiffens: P ~ rho^(5/3) well above it
 mhd:
   enabled: true               # cleaning, resistivity, tensile correction at their defaults
 gravity:

@@ -31,9 +31,10 @@ def neighbour_max_rung(pos, h, rung, nb, changed, out):
         sel = scratch_i[tid]
         c0, c1 = cstart[il], cstart[il + 1]
         nc = c1 - c0
-        # only a leaf that sees a changed rung among its candidates can need a bump: the
-        # others satisfied the limiter after its last sweep (up to motion since, which the next
-        # change nearby catches), so out = rung there
+        # only a leaf that sees a rung set now among its candidates (a particle starting a step,
+        # or bumped) can need a bump: every pair satisfied the limiter when the last rung of
+        # either was set, and a pair that came together since is checked the next time either
+        # starts a step (the deeper one: within its own short step), so out = rung elsewhere
         seen = False
         for jj in range(nc):
             if changed[cand[c0 + jj]]:
