@@ -181,18 +181,25 @@ def _outflow(mask_side, vz_out, m, m_msun, v_kms) -> Outflow:
     return Outflow(float(mm.sum()), float(np.sum(mm * vv)), float(vv.max()), int(mask_side.sum()))
 
 
-def diagnose(snap, *, n_dense: int = 64, v_min_kms: float | None = None, r_cyl_au: float = 500.0,
-             z_min_au: float = 50.0, tower_r_au: float = 300.0, tower_z_au=(50.0, 1000.0),
-             disc_z_au: float = 50.0, disc_r_au: float = 500.0, dense_factor: float = 10.0,
-             n_bins: int = 8, path: str = "snapshot") -> CloudDiagnostics:
-    """The cloud diagnostics of ``snap`` (module docstring). Thresholds, physical:
+@dataclass
+class Frame:
+    """A cloud snapshot's arrays (code units) about its centre: the units, particles, the centre
+    c and frame velocity vc of the densest gas, and d = the particles' offsets from c (nearest
+    periodic image)."""
+    us: UnitSystem
+    pos: np.ndarray
+    vel: np.ndarray
+    m: np.ndarray
+    rho: np.ndarray
+    B: np.ndarray
+    J: np.ndarray                     # |curl B|; NaN without MHD
+    c: np.ndarray
+    vc: np.ndarray
+    d: np.ndarray
 
-    n_dense (64): particles whose mass-weighted position and velocity are the centre and frame;
-    v_min_kms (None: the run's eos.cs0, 0.2 km/s): outflow speed threshold; r_cyl_au (500),
-    z_min_au (50): the outflow cylinder R' < r_cyl, |z'| > z_min; tower_r_au (300), tower_z_au
-    ((50, 1000)): the tower cylinder; disc_z_au (50), disc_r_au (500): the disc of eps_divB;
-    dense_factor (10): central gas rho > dense_factor rho_c for B(rho), in n_bins (8) log bins.
-    """
+
+def frame_of(snap, path: str = "snapshot", n_dense: int = 64) -> Frame:
+    """The Frame of a cloud snapshot (InputError for another scene's or one without units)."""
     require_cloud(snap, path)
     from .fields import density
     us = UnitSystem.from_attrs(snap.units)
@@ -208,7 +215,27 @@ def diagnose(snap, *, n_dense: int = 64, v_min_kms: float | None = None, r_cyl_a
     J = np.asarray(a["J"], dtype=np.float64) if "J" in a else np.full(n, np.nan)
     if J.ndim == 2:
         J = np.sqrt(np.sum(J * J, axis=1))
-    eps = np.asarray(a["divB_err"], dtype=np.float64) if "divB_err" in a else np.full(n, np.nan)
+    c, vc = centre_and_frame(pos, vel, m, rho, snap.box, snap.periodic, n_dense)
+    return Frame(us, pos, vel, m, rho, B, J, c, vc, min_image(pos - c, snap.box, snap.periodic))
+
+
+def diagnose(snap, *, n_dense: int = 64, v_min_kms: float | None = None, r_cyl_au: float = 500.0,
+             z_min_au: float = 50.0, tower_r_au: float = 300.0, tower_z_au=(50.0, 1000.0),
+             disc_z_au: float = 50.0, disc_r_au: float = 500.0, dense_factor: float = 10.0,
+             n_bins: int = 8, path: str = "snapshot") -> CloudDiagnostics:
+    """The cloud diagnostics of ``snap`` (module docstring). Thresholds, physical:
+
+    n_dense (64): particles whose mass-weighted position and velocity are the centre and frame;
+    v_min_kms (None: the run's eos.cs0, 0.2 km/s): outflow speed threshold; r_cyl_au (500),
+    z_min_au (50): the outflow cylinder R' < r_cyl, |z'| > z_min; tower_r_au (300), tower_z_au
+    ((50, 1000)): the tower cylinder; disc_z_au (50), disc_r_au (500): the disc of eps_divB;
+    dense_factor (10): central gas rho > dense_factor rho_c for B(rho), in n_bins (8) log bins.
+    """
+    f = frame_of(snap, path, n_dense)
+    us, pos, vel, m, rho, B, J = f.us, f.pos, f.vel, f.m, f.rho, f.B, f.J
+    n = len(m)
+    eps = np.asarray(snap.arrays["divB_err"], dtype=np.float64) if "divB_err" in snap.arrays \
+        else np.full(n, np.nan)
 
     au = AU_CM / us.length_cm                                  # one AU in code lengths
     v_kms = us.length_cm / us.time_s / KMS                     # one code velocity in km/s
@@ -217,8 +244,7 @@ def diagnose(snap, *, n_dense: int = 64, v_min_kms: float | None = None, r_cyl_a
         cs0 = ((snap.cfg or {}).get("eos") or {}).get("cs0")
         v_min_kms = float(cs0) * v_kms if cs0 is not None else DEFAULT_CS0_KMS
 
-    c, vc = centre_and_frame(pos, vel, m, rho, snap.box, snap.periodic, n_dense)
-    d = min_image(pos - c, snap.box, snap.periodic)
+    c, vc, d = f.c, f.vc, f.d
     dv = vel - vc
     R, z = np.hypot(d[:, 0], d[:, 1]), d[:, 2]
 

@@ -29,19 +29,11 @@ LOG_DECADES = 5.0          # a log row shows at most this many decades below its
 def slices(snap, *, extent_au: float = 2000.0, res: int = 256, n_dense: int = 64, path: str = "snapshot"):
     """The five images (dict key -> (res, res) array in the units of ROWS) and the diagnostics'
     centre, frame and time of one cloud snapshot."""
-    C.require_cloud(snap, path)
-    from .fields import density
-    us = UnitSystem.from_attrs(snap.units)
-    a = snap.arrays
-    pos = np.asarray(a["pos"], dtype=np.float64)
-    vel = np.asarray(a["vel"], dtype=np.float64)
-    m = np.asarray(a["mass"], dtype=np.float64)
-    rho = density(snap)
+    f = C.frame_of(snap, path, n_dense)
+    us, pos, vel, m, rho, B, c, vc, d = f.us, f.pos, f.vel, f.m, f.rho, f.B, f.c, f.vc, f.d
+    J = np.nan_to_num(f.J)                 # no MHD: an empty row
     n = len(m)
-    B = np.asarray(a["B"], dtype=np.float64) if "B" in a else np.zeros((n, 3))
-    J = np.asarray(a["J"], dtype=np.float64) if "J" in a else np.zeros(n)
-    c, vc = C.centre_and_frame(pos, vel, m, rho, snap.box, snap.periodic, n_dense)
-    d = C.min_image(pos - c, snap.box, snap.periodic)
+    a = snap.arrays
     r = np.sqrt(np.sum(d * d, axis=1))
     vr = np.divide(np.sum((vel - vc) * d, axis=1), r, out=np.zeros(n), where=r > 0.0)
     BR, _, Bz = C.cylindrical_field(d, B)
