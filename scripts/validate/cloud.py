@@ -42,8 +42,11 @@ OUT = DOCS / "cloud"
 SCENE = REPO / "gdsph_cli" / "params" / "cloud.yaml"
 
 
+TAG = ""                                # --tag: a suffix naming the --set variant
+
+
 def case_name(form: str, mu: float, nx: int) -> str:
-    return f"{form}_mu{'inf' if math.isinf(mu) else f'{mu:g}'}_nx{nx}"
+    return f"{form}_mu{'inf' if math.isinf(mu) else f'{mu:g}'}_nx{nx}{TAG}"
 
 
 def command(form: str, mu: float, nx: int, outdir: Path, extra=()) -> list[str]:
@@ -101,6 +104,8 @@ def analyse(outdir: Path) -> dict:
     cfg = last.cfg or {}
     row = {
         "case": outdir.name, "formulation": cfg["sph"]["formulation"], "mu": cfg["ic"]["mu"],
+        "kernel": cfg["sph"]["kernel"], "neighbours": cfg["sph"]["neighbours"],
+        "theta": cfg["gravity"]["theta"], "block_steps": cfg["time"]["block_steps"],
         "nx": cfg["ic"]["nx"], "n": int(len(last.arrays["mass"])),
         "t_over_tff": d.t_over_tff, "rho_max_cgs": d.rho_max_cgs,
         "v_up_kms": d.outflow_up.v_max_kms, "v_down_kms": d.outflow_down.v_max_kms,
@@ -161,9 +166,14 @@ def main(argv=None) -> int:
     ap.add_argument("--reuse", action="store_true", help="keep finished runs, analyse them")
     ap.add_argument("--figure", default=None, help="PNG name in docs/validation/cloud/")
     ap.add_argument("--summary", type=Path, default=None, help="also write the rows here (JSON)")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="an extra --set for every run (a speed/accuracy variant); name it with --tag")
+    ap.add_argument("--tag", default="", help="suffix of the run directories, e.g. _theta0.6")
     a = ap.parse_args(argv)
+    global TAG
+    TAG = a.tag
     cases = [(f, mu, nx) for nx in a.nx for mu in a.mu for f in a.formulations]
-    run_all(cases, a.rundir, a.jobs, a.reuse)
+    run_all(cases, a.rundir, a.jobs, a.reuse, a.sets)
     rows = [analyse(a.rundir / case_name(*c)) for c in cases if finished(a.rundir / case_name(*c))]
     text = table(rows)
     print(text)
