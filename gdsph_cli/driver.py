@@ -248,8 +248,10 @@ class Run:
         self._last_progress = now
         t_end = self.cfg.time.t_end
         eta = self._eta()
+        # with a density stop the end is not known in advance: the ETA is an upper bound
+        eta_name = "ETA" if self.cfg.time.rho_max_stop is None else "ETA(t_end)"
         line = (f"t = {s['time']:.6g} / {t_end:.6g}  step {s['step']}  dt {dt:.3e}  "
-                f"{ups:.3g} updates/s  ETA {_fmt_dur(eta)}")
+                f"{ups:.3g} updates/s  {eta_name} {_fmt_dur(eta)}")
         if self.scheme.gravity and s.get("t_ff"):
             line += f"  t/t_ff {s['time'] / s['t_ff']:.3f}  rho_max {self._rho_text()}"
         if self._progress_tty:
