@@ -62,7 +62,8 @@ def command(form: str, mu: float, nx: int, outdir: Path, extra=()) -> list[str]:
 
 
 def finished(outdir: Path) -> bool:
-    return (outdir / "cpu_seconds.txt").exists()
+    """Ran to its end: the density stop (cpu_seconds.txt) or a loud failure (failed.txt)."""
+    return (outdir / "cpu_seconds.txt").exists() or (outdir / "failed.txt").exists()
 
 
 def run_all(cases, rundir: Path, jobs: int, reuse: bool, extra=()):
@@ -85,8 +86,10 @@ def run_all(cases, rundir: Path, jobs: int, reuse: bool, extra=()):
                 continue
             running.remove(item)
             wall = time.time() - t0
-            if os.waitstatus_to_exitcode(status) != 0:
-                print(f"FAIL {out.name}: exit status {os.waitstatus_to_exitcode(status)}", flush=True)
+            code = os.waitstatus_to_exitcode(status)
+            if code != 0:      # a loud stop (runaway div B, NaN): its last good state is analysed
+                print(f"FAIL {out.name}: exit status {code}", flush=True)
+                (out / "failed.txt").write_text(f"{ru.ru_utime + ru.ru_stime:.1f} {wall:.1f} {code}\n")
                 continue
             (out / "cpu_seconds.txt").write_text(f"{ru.ru_utime + ru.ru_stime:.1f} {wall:.1f}\n")
             print(f"done {out.name}: {ru.ru_utime + ru.ru_stime:.0f} CPU s, {wall:.0f} s", flush=True)
@@ -100,10 +103,16 @@ def analyse(outdir: Path) -> dict:
     d0 = ca.diagnose(first)
     log = read_log(str(outdir / "log.csv"))
     Lz = np.array([r["Lz"] for r in log])
-    cpu, wall = (float(x) for x in (outdir / "cpu_seconds.txt").read_text().split())
+    done = outdir / "cpu_seconds.txt"
+    status = "rho_max 1e-12"
+    if done.exists():
+        cpu, wall = (float(x) for x in done.read_text().split()[:2])
+    else:
+        cpu, wall, code = (float(x) for x in (outdir / "failed.txt").read_text().split()[:3])
+        status = f"stopped, exit {int(code)} (last good state)"
     cfg = last.cfg or {}
     row = {
-        "case": outdir.name, "formulation": cfg["sph"]["formulation"], "mu": cfg["ic"]["mu"],
+        "case": outdir.name, "status": status, "formulation": cfg["sph"]["formulation"], "mu": cfg["ic"]["mu"],
         "kernel": cfg["sph"]["kernel"], "neighbours": cfg["sph"]["neighbours"],
         "theta": cfg["gravity"]["theta"], "block_steps": cfg["time"]["block_steps"],
         "nx": cfg["ic"]["nx"], "n": int(len(last.arrays["mass"])),
@@ -127,13 +136,13 @@ def _f(x, fmt=".3g"):
 
 
 def table(rows) -> str:
-    head = ("| run | N | t/t_ff at 1e-12 | v_out up / down (km/s) | p_out up / down (Msun km/s) | "
+    head = ("| run | N | end | t/t_ff at the end | v_out up / down (km/s) | p_out up / down (Msun km/s) | "
             "tower B_phi/B_pol | tower J (A/m^2) | eps_divB mean / disc / tower | L_z drift (log, max) | "
-            "updates | CPU s |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+            "updates | CPU s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     lines = []
     for r in rows:
         lines.append(
-            f"| {r['case']} | {r['n']} | {_f(r['t_over_tff'], '.3f')} | {_f(r['v_up_kms'], '.2f')} / "
+            f"| {r['case']} | {r['n']} | {r['status']} | {_f(r['t_over_tff'], '.3f')} | {_f(r['v_up_kms'], '.2f')} / "
             f"{_f(r['v_down_kms'], '.2f')} | {_f(r['p_up'])} / {_f(r['p_down'])} | "
             f"{_f(r['tower_ratio'])} | {_f(r['tower_J'])} | {_f(r['eps_divB_mean'], '.3f')} / "
             f"{_f(r['eps_divB_disc'], '.3f')} / {_f(r['eps_divB_jet'], '.3f')} | "
@@ -179,7 +188,7 @@ def main(argv=None) -> int:
     print(text)
     ck = Checks()
     for r in rows:
-        if r["nx"] >= 25:
+        if r["nx"] >= 25 and r["status"].startswith("rho_max"):
             ck(f"{r['case']} t/t_ff at rho_max 1e-12 in [1.0, 1.4]", 1.0 <= r["t_over_tff"] <= 1.4,
                f"{r['t_over_tff']:.3f}")
         ck.at_most(f"{r['case']} |L_z drift|", r["Lz_drift_log"], 0.01)
