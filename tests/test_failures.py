@@ -90,8 +90,8 @@ def _monopole_run(tmp_path, monkeypatch, limit):
     eps = h |div B| / |B| is known exactly, and nothing in the scheme can make it zero."""
     orig = driver.load_initial_conditions
 
-    def with_monopoles(cfg):
-        arrays, box, periodic, t0 = orig(cfg)
+    def with_monopoles(cfg, meta=None):
+        arrays, box, periodic, t0 = orig(cfg, meta)
         k = 2.0 * np.pi / box[0]
         arrays["B"][:, 0] = 1.0 + 0.5 * np.sin(k * arrays["pos"][:, 0])
         return arrays, box, periodic, t0

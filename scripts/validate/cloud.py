@@ -107,6 +107,9 @@ def analyse(outdir: Path) -> dict:
     status = "rho_max 1e-12"
     if done.exists():
         cpu, wall = (float(x) for x in done.read_text().split()[:2])
+        stop = (last.cfg or {}).get("time", {}).get("rho_max_stop")
+        if stop is not None and log[-1]["rho_max"] < stop:
+            status = "t_end"               # not dense enough by the end (magnetic support)
     else:
         cpu, wall, code = (float(x) for x in (outdir / "failed.txt").read_text().split()[:3])
         status = f"stopped, exit {int(code)} (last good state)"
