@@ -31,6 +31,7 @@ from .parallel.comm import get_comm
 from .particles import Particles
 from .scheme import Scheme
 from .solver import Solver
+from .units import free_fall_time
 
 LOG_NAME = "log.csv"
 STOP_NAME = "STOP"                  # a file of this name in the output directory stops the run
@@ -377,7 +378,7 @@ class Run:
                 row = self._log(log, 0.0, self._n_global(), _time.time() - wall0)
                 if self.scheme.gravity and not s.get("t_ff"):
                     # the free-fall time of the densest gas at t = 0, the clock of a collapse
-                    s["t_ff"] = math.sqrt(3.0 * math.pi / (32.0 * self.scheme.G * row["rho_max"]))
+                    s["t_ff"] = free_fall_time(row["rho_max"], self.scheme.G)
             return self._loop(log)
         finally:
             for sig, h in old.items():

@@ -46,6 +46,14 @@ YR_S = 3.15576e7                   # Julian year
 K_B_CGS = 1.380649e-16             # erg K^-1
 M_H_G = 1.6735575e-24              # hydrogen atom
 
+
+
+def free_fall_time(rho, G: float = G_CGS):
+    """t_ff = sqrt(3 pi / (32 G rho)) of a uniform sphere of density rho (cgs unless G is given
+    in code units); the collapse's clock (driver progress, the cloud scene and its analysis)."""
+    return (3.0 * math.pi / (32.0 * G * rho)) ** 0.5
+
+
 _CODE_NAMES = ("code length", "code mass", "code time", "code B")
 _CGS_NAMES = ("cm", "g", "s", "G")
 _CGS_ORDER = (1, 0, 2, 3)                          # g cm s G: "g cm^-3", "g cm s^-1"

@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import units as U
 from ..errors import InputError
-from ..units import AU_CM, G_CGS, MSUN_G, PC_CM, YR_S, UnitSystem
+from ..units import AU_CM, MSUN_G, PC_CM, YR_S, UnitSystem, free_fall_time
 
 KMS = 1e5                                   # cm/s
 DEFAULT_CS0_KMS = 0.2                       # the scene's c_s0 when a config lacks eos.cs0
@@ -59,7 +59,7 @@ def nominal_density_cgs(cfg: dict) -> float:
 
 
 def free_fall_time_cgs(rho_cgs: float) -> float:
-    return math.sqrt(3.0 * math.pi / (32.0 * G_CGS * rho_cgs))
+    return float(free_fall_time(rho_cgs))
 
 
 def min_image(d: np.ndarray, box, periodic) -> np.ndarray:

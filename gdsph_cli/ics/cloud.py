@@ -29,7 +29,7 @@ from typing import Literal
 
 import numpy as np
 
-from ..units import G_CGS, MSUN_G, PC_CM, YR_S, UnitSystem
+from ..units import G_CGS, MSUN_G, PC_CM, YR_S, UnitSystem, free_fall_time
 from ..validation import Range, setting
 from .base import POSITIVE, Generator, ICData, assemble, params_meta
 from .glass import glass_positions
@@ -46,11 +46,6 @@ def critical_field_gauss(mass_g: float, radius_cm: float, mu: float, c1: float =
     if math.isinf(mu):
         return 0.0
     return mass_g / (math.pi * radius_cm ** 2 * mu) * (3.0 * math.pi / c1) * math.sqrt(G_CGS / 5.0)
-
-
-def free_fall_time(rho, G: float = G_CGS):
-    """t_ff = sqrt(3 pi / (32 G rho))."""
-    return np.sqrt(3.0 * math.pi / (32.0 * G * np.asarray(rho, dtype=np.float64)))
 
 
 @dataclass
