@@ -69,3 +69,27 @@ def test_cold_sphere_energy_converges(run_scene, read_log):
     print("max |dE|/|E_pot(0)| for eta_acc 0.175, 0.0875, 0.04375:", err)
     assert err[0] / err[1] > 3.5 and err[1] / err[2] > 3.5
     assert err[2] < 1e-4
+
+
+def test_rho_max_stop_ends_the_run_at_the_density(tmp_path):
+    """time.rho_max_stop: the cold sphere collapses; the run stops at the first step whose
+    largest density reaches the stop (log.csv: every earlier row below it), well before t_end,
+    with a checkpoint of that state."""
+    from gdsph_cli import config as C
+    from gdsph_cli import driver
+    from gdsph_cli.io.checkpoint import read_checkpoint
+    from gdsph_cli.io.log import read_log
+    out = tmp_path / "cs"
+    rho0 = 3.0 / (4.0 * 3.141592653589793)          # M = R = 1
+    cfg = C.config_from_dict({"ic": {"generator": "cold-sphere", "nx": 12},
+                              "sph": {"kernel": "cubic", "neighbours": 58},
+                              "gravity": {"enabled": True, "G": 1.0},
+                              "time": {"t_end": 1.05, "rho_max_stop": 3.0 * rho0},
+                              "output": {"dir": str(out)}}, "<t>")
+    assert driver.run(cfg, outdir=str(out), quiet=True) == 0
+    rows = read_log(str(out / "log.csv"))
+    assert rows[-1]["rho_max"] >= 3.0 * rho0
+    assert all(r["rho_max"] < 3.0 * rho0 for r in rows[:-1])
+    assert rows[-1]["time"] < 1.05
+    ck = read_checkpoint(str(sorted(out.glob("checkpoint_*.h5"))[-1]))
+    assert ck.state["step"] == rows[-1]["step"]
