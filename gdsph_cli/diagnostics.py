@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .eos import compressional_energy
 from .errors import SimulationError
 
 # Fields a step evolves; a NaN/inf in any of them stops the run (brief: failures are loud).
@@ -18,11 +17,12 @@ KEYS = ("E_kin", "E_therm", "E_mag", "E_pot", "E_psi", "px", "py", "pz", "Lx", "
         "divB_sum", "n")
 
 
-def conserved(parts, comm=None, predicted=False, eos=None) -> dict:
+def conserved(parts, comm=None, predicted=False) -> dict:
     """Global sums (over every rank when `comm` is given); `predicted`: of the predicted
     v, u, B, psi/c_h (block time-steps: the state of every particle at the current time,
-    where v, u, B, psi/c_h of a particle in mid-step are its half-step values)."""
-    d = _local_sums(parts, predicted, eos)
+    where v, u, B, psi/c_h of a particle in mid-step are its half-step values). E_therm is
+    sum m u with every EOS: with one that has no u, u is the compressional energy (physics.md 10)."""
+    d = _local_sums(parts, predicted)
     dmax = d.pop("divB_max")
     rmax = d.pop("rho_max")
     if comm is not None and comm.size > 1:
@@ -38,18 +38,14 @@ def conserved(parts, comm=None, predicted=False, eos=None) -> dict:
     return d
 
 
-def _local_sums(parts, predicted=False, eos=None) -> dict:
+def _local_sums(parts, predicted=False) -> dict:
     n = parts.n_local
     f = PREDICTED if predicted else {k: k for k in PREDICTED}
     m = parts.mass[:n]
     v = parts.arrays[f["vel"]][:n]
     x = parts.pos[:n]
     ekin = 0.5 * float(np.sum(m * np.einsum("ij,ij->i", v, v)))
-    if eos is not None and not eos.evolves_u:
-        # u is not evolved: the energy the p dV work stores, sum m int P/rho^2 drho (5.7, 10)
-        eth = float(np.sum(m * compressional_energy(eos, parts.rho[:n])))
-    else:
-        eth = float(np.sum(m * parts.arrays[f["u"]][:n]))
+    eth = float(np.sum(m * parts.arrays[f["u"]][:n]))
     mom = (m[:, None] * v).sum(axis=0)
     L = (m[:, None] * np.cross(x, v)).sum(axis=0)
     emag = 0.0
@@ -144,7 +140,8 @@ def _check_local(parts) -> None:
                 f"non-finite {name} in {int(bad.sum())} particle(s), first ParticleID "
                 f"{int(parts.ids[i])} at position {parts.pos[i].tolist()}")
     u = parts.u[:n]
-    if (u < 0).any():
+    # with an EOS without u (dQlost allocated) u is e(rho) - e(rho0), negative below rho0
+    if not parts.has("dQlost") and (u < 0).any():
         i = int(np.flatnonzero(u < 0)[0])
         raise SimulationError(f"negative internal energy u = {u[i]:.3e} for ParticleID "
                               f"{int(parts.ids[i])}: time-step too long for the cooling/expansion")

@@ -364,6 +364,7 @@ class Run:
             self._kernels_message()
             if not self.restarted:
                 wall0 = _time.time()
+                self.solver.u_from_rho = True       # (an EOS without u) u = e(rho) at t0
                 self.solver.compute_rates(s["time"])
                 if self._kernels_t0 is not None:
                     sys.stdout.write(f"done in {_time.time() - self._kernels_t0:.1f} s\n")
@@ -396,10 +397,10 @@ class Run:
         row = {"time": s["time"], "step": s["step"], "dt": dt, "n_active": n_active,
                "wall_s": wall, "updates_per_s": n_active / wall if wall > 0 else 0.0}
         # block time-steps: the predicted values are every particle's state at this time
-        row.update(conserved(self.parts, self.comm, predicted=self.scheme.block_steps,
-                             eos=self.scheme.eos))
+        row.update(conserved(self.parts, self.comm, predicted=self.scheme.block_steps))
         row["E_clean"] = s.get("E_clean", 0.0)
         row["W_tensile"] = s.get("W_tensile", 0.0)
+        row["Q_lost"] = s.get("Q_lost", 0.0)
         if log is not None:
             log.write(row)
         self._rho_max = row["rho_max"]
@@ -452,6 +453,7 @@ class Run:
             s["step"] += 1
             s["E_clean"] = s.get("E_clean", 0.0) + self.comm.allreduce_sum(rep.clean_removed)
             s["W_tensile"] = s.get("W_tensile", 0.0) + self.comm.allreduce_sum(rep.tensile_work)
+            s["Q_lost"] = s.get("Q_lost", 0.0) + self.comm.allreduce_sum(rep.heat_lost)
             wall = _time.time() - wall0
             row = self._log(log, dt, n_act, wall)
             self.progress(dt, n_act / wall if wall > 0 else 0.0)
@@ -550,6 +552,7 @@ def _fmt_dur(sec) -> str:
 def _new_state(time0: float, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     return {"time": float(time0), "step": 0, "snap_no": 0, "ckpt_no": 0, "E_clean": 0.0, "W_tensile": 0.0,
+            "Q_lost": 0.0,
             "next_snap_t": math.inf, "next_ckpt_t": math.inf,
             "rng": rng.bit_generator.state}
 

@@ -29,7 +29,8 @@ class EOSParams:
                    float(eos.rho0 or 1.0))
 
     @property
-    def evolves_u(self) -> bool:
+    def depends_on_u(self) -> bool:
+        """P = P(rho, u) (adiabatic); else P = P(rho) and u is only the compressional energy."""
         return self.kind == ADIABATIC
 
 

@@ -90,14 +90,19 @@ def _mhd_fields(sch):
     return out
 
 
-# The energy budget of a step (physics.md 10): E_tot + E_psi + E_clean - W_tensile is constant
-# up to the time-integration error. E_clean is what the psi damping removed, by the trapezoid
-# of its rate over the step; W_tensile the work of the (non-conservative) tensile correction,
+# The energy budget of a step (physics.md 10): E_tot + E_psi + E_clean - W_tensile + Q_lost is
+# constant up to the time-integration error. E_clean is what the psi damping removed, by the
+# trapezoid of its rate over the step; Q_lost the dissipative heat an EOS without u drops, by
+# the same trapezoid; W_tensile the work of the (non-conservative) tensile correction,
 # booked with the velocity the kicks use, v^{n+1/2}: the kinetic energy changes over a KDK
 # step by dt/2 sum m v^{n+1/2} . (a^n + a^{n+1}) exactly (up to the dt^2 (a^{n+1}^2 - a^n^2)
 # term), so that is the work of each part of a.
 def _clean_rate(sch, p, n) -> float:
     return float(p.dEclean[:n].sum()) if sch.cleaning else 0.0
+
+
+def _lost_heat_rate(sch, p, n) -> float:
+    return float(p.dQlost[:n].sum()) if sch.drops_heat else 0.0
 
 
 def _tensile_power(sch, p, n) -> float:
@@ -121,6 +126,7 @@ class StepReport:
     time: float
     clean_removed: float = 0.0      # energy the psi damping removed over the step
     tensile_work: float = 0.0       # work of the tensile correction over the step
+    heat_lost: float = 0.0          # dissipative heat an EOS without u dropped over the step
 
 
 def kdk_step(solver, time: float, dt: float, sort: bool = True) -> StepReport:
@@ -138,10 +144,10 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> StepReport:
     p = solver.parts
     n = p.n_local
     sch = solver.scheme
-    evolve_u = sch.evolves_u
     idx = np.arange(n, dtype=np.int64)
     half = 0.5 * dt
     clean0 = _clean_rate(sch, p, n)
+    lost0 = _lost_heat_rate(sch, p, n)
     # kicked part of every rate (total minus the ideal part at v^{n-1/2}), before the old
     # end of the trapezoid is recomputed
     fields = _drifted_fields(sch)
@@ -167,19 +173,20 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> StepReport:
     idx = np.arange(p.n_local, dtype=np.int64)
     n = p.n_local
     tens1 = _tensile_power(sch, p, n)          # v^{n+1/2} . a_T^{n+1}, before the closing kick
-    kick(p.vel, p.u, p.acc, p.udot, half, idx, evolve_u)
+    kick(p.vel, p.u, p.acc, p.udot, half, idx, True)
     p.vpred[:n] = p.vel[:n]
     p.upred[:n] = p.u[:n]
     for x, xp, xd in _mhd_fields(sch):
         kick_field(p.arrays[x], p.arrays[xd], half, idx)
         p.arrays[xp][:n] = p.arrays[x][:n]
     return StepReport(t_new, clean_removed=half * (clean0 + _clean_rate(sch, p, n)),
-                      tensile_work=half * (tens0 + tens1))
+                      tensile_work=half * (tens0 + tens1),
+                      heat_lost=half * (lost0 + _lost_heat_rate(sch, p, n)))
 
 
 def _drifted_fields(sch):
     """(value, predicted, total rate, ideal rate) of the fields that move with the drift."""
-    out = [("u", "upred", "udot", "udot_id")] if sch.evolves_u else []
+    out = [("u", "upred", "udot", "udot_id")]
     if sch.mhd:
         out.append(("B", "Bpred", "dBdt", "dBdt_id"))
     return out

@@ -224,10 +224,7 @@ def drift_and_predict(solver, clock: Clock, ti_new: int):
     p.rho[:n] *= np.exp(-3.0 * x)
     c = (2 * ti_new - p.tick0[:n] - p.tick1[:n]) * (0.5 * clock.tau)   # t - t_mid
     p.vpred[:n] = p.vel[:n] + c[:, None] * p.acc[:n]
-    if sch.evolves_u:
-        p.upred[:n] = p.u[:n] + c * p.udot[:n]
-    else:
-        p.upred[:n] = p.u[:n]
+    p.upred[:n] = p.u[:n] + c * p.udot[:n]
     for x_, xp, xd in _mhd_fields(sch):
         X = p.arrays[x_][:n]
         Xd = p.arrays[xd][:n]
@@ -244,8 +241,7 @@ def close_steps(solver, clock: Clock, idx):
     sch = solver.scheme
     half = _half(p, clock, idx)
     p.vel[idx] += half[:, None] * p.acc[idx]
-    if sch.evolves_u:
-        p.u[idx] += half * p.udot[idx]
+    p.u[idx] += half * p.udot[idx]
     p.vpred[idx] = p.vel[idx]
     p.upred[idx] = p.u[idx]
     for x, xp, xd in _mhd_fields(sch):
@@ -253,16 +249,18 @@ def close_steps(solver, clock: Clock, idx):
         p.arrays[xp][idx] = p.arrays[x][idx]
 
 
-def _budget(sch, p, clock, idx) -> tuple[float, float]:
-    """(dt/2 sum dEclean, dt/2 sum m v . a_T) over idx, each with its own dt: one end of the
-    trapezoids of E_clean and W_tensile (integrate.py) over the particles' steps."""
+def _budget(sch, p, clock, idx) -> tuple[float, float, float]:
+    """(dt/2 sum dEclean, dt/2 sum m v . a_T, dt/2 sum dQlost) over idx, each with its own
+    dt: one end of the trapezoids of E_clean, W_tensile and Q_lost (integrate.py) over the
+    particles' steps."""
     half = _half(p, clock, idx)
     clean = float(np.dot(half, p.dEclean[idx])) if sch.cleaning else 0.0
     tens = 0.0
     if sch.tensile:
         tens = float(np.dot(half * p.mass[idx],
                             np.einsum("ij,ij->i", p.vel[idx], p.acc_tens[idx])))
-    return clean, tens
+    lost = float(np.dot(half, p.dQlost[idx])) if sch.drops_heat else 0.0
+    return clean, tens, lost
 
 
 # ---------------------------------------------------------------------------
@@ -336,13 +334,13 @@ def block_step(solver, clock: Clock, time: float, t_next: float, dt_max=None,
     drift_and_predict(solver, clock, ti_new)
     sch = solver.scheme
     act = np.flatnonzero(p.tick1[:n] == ti_new)
-    clean0, tens0 = _budget(sch, p, clock, act)
+    clean0, tens0, lost0 = _budget(sch, p, clock, act)
     t_new = clock.time(ti_new)
     solver.compute_rates(t_new, active=lambda q: q.tick1[:q.n_local] == ti_new, sort=sort)
     p = solver.parts                     # re-ordered (sort, migration)
     n = p.n_local
     act = np.flatnonzero(p.tick1[:n] == ti_new)
-    clean1, tens1 = _budget(sch, p, clock, act)
+    clean1, tens1, lost1 = _budget(sch, p, clock, act)
     close_steps(solver, clock, act)
     dt_sub = (ti_new - clock.ti) * clock.tau
     clock.ti = ti_new
@@ -359,4 +357,5 @@ def block_step(solver, clock: Clock, time: float, t_next: float, dt_max=None,
         open_steps(solver, clock, np.flatnonzero(start))
         woken = int(comm.allreduce_sum(woken))
     return BlockReport(t_new, clean_removed=clean0 + clean1, tensile_work=tens0 + tens1,
+                       heat_lost=lost0 + lost1,
                        dt=dt_sub, n_active=n_act, n_woken=woken, synced=synced)

@@ -86,6 +86,10 @@ FIELDS: tuple[FieldSpec, ...] = (
     # --- self-gravity (physics.md 5.7) ------------------------------------
     FieldSpec("phi", 1, F8, "gravity", False, "gravitational potential per unit mass"),
     FieldSpec("gq", 1, F8, "gravity", True, "zeta/Omega of the softening's grad-h term (PM07)"),
+    # --- an EOS without u (isothermal, barotropic; physics.md 10) -------------------------
+    FieldSpec("dQlost", 1, F8, "heat_dropped", False,
+              "m (du/dt - du/dt_ideal): the rate at which the heat of AV, resistivity and "
+              "conduction is dropped (u carries only the compressional energy)"),
 )
 
 FIELD_BY_NAME = {f.name: f for f in FIELDS}

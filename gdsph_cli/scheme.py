@@ -48,6 +48,8 @@ def features_of(cfg) -> frozenset[str]:
         f.add("block")
     if cfg.gravity.enabled:
         f.add("gravity")
+    if cfg.eos.type != "adiabatic":
+        f.add("heat_dropped")       # u carried as the compressional energy (physics.md 10)
     return frozenset(f)
 
 
@@ -80,7 +82,8 @@ class Scheme:
     fa: bool                 # f_a correction (GDSPH)
     # EOS
     eos: EOSParams
-    evolves_u: bool
+    drops_heat: bool         # P does not depend on u: u takes the ideal p dV rate only, and the
+                             # heat of AV, resistivity and conduction is booked as Q_lost (10)
     # artificial viscosity and its switch (physics.md 8.1, 8.2)
     av: bool
     av_switch: bool
@@ -133,7 +136,7 @@ class Scheme:
             eta=kernels.eta_for_neighbours(s.neighbours),
             self_fac=kernels.self_factor(kid, s.neighbours),
             h_tolerance=s.h_tolerance, h_max_iterations=s.h_max_iterations,
-            fa="fa" in feats, eos=eos, evolves_u=eos.evolves_u,
+            fa="fa" in feats, eos=eos, drops_heat=not eos.depends_on_u,
             av=bool(v.enabled), av_switch="av_switch" in feats, alpha0=v.alpha, beta0=v.beta,
             alpha_max=v.alpha_max, alpha_min=v.alpha_min, decay_l=v.decay_l,
             turb=bool(d.thermal), shock=bool(d.shock), C_turb=d.C,
@@ -213,9 +216,8 @@ class Scheme:
                         "refresh of gq, pair pass)", ("pos", "mass", "h", "rho", "gq"),
                         ("acc", "phi", "dt", "gq"), refresh_after=("gq",)),) if self.gravity else ()),
             PassSpec("ideal", "sph.ideal.ideal_rates_pass",
-                     ("pos", "vel", "mass", "h", "rho") + on(("P", self.evolves_u), ("fa", fa),
-                                                             ("Bpred", mhd)),
-                     ("divv_dr",) + on(("udot_id", self.evolves_u), ("dBdt_id", mhd)),
+                     ("pos", "vel", "mass", "h", "rho", "P") + on(("fa", fa), ("Bpred", mhd)),
+                     ("divv_dr", "udot_id") + on(("dBdt_id", mhd)),
                      refresh_before=("vel",)),
         )
 

@@ -21,7 +21,7 @@ from .gravity.tree import accelerations, build_tree, periodic_shifts
 from .parallel.comm import SerialComm
 from .parallel.decomp import imbalance, orb, single_domain
 from .parallel.halo import Halo, migrate
-from .eos import apply_eos
+from .eos import apply_eos, compressional_energy
 from .errors import InputError, SimulationError
 from .particles import Particles
 from .scheme import Scheme
@@ -65,6 +65,9 @@ class Solver:
         self.halo = Halo(self.comm, self.box, self.periodic)
         self.domains = single_domain(self.box) if self.comm.size == 1 else None
         self.imbalance_max = float(getattr(cfg.parallel, "imbalance", 1.1) or 1.1)
+        # an EOS without u: the next EOS pass sets u = e(rho), the compressional energy the
+        # p dV rate then carries (physics.md 10); the driver asks for it at a run's start
+        self.u_from_rho = False
         if sch.periodic_images and not self.periodic.all():
             raise InputError("gravity.boundary: periodic_images needs a box periodic on all three "
                              f"axes, got periodic = {self.periodic.tolist()}; expected isolated")
@@ -157,6 +160,12 @@ class Solver:
         speeds and the pair factors that the gradient and force passes share."""
         p = self.parts
         e = self.eos
+        if self.u_from_rho and self.scheme.drops_heat:
+            n = p.n_local
+            p.u[:n] = compressional_energy(e, p.rho[:n])
+            p.upred[:n] = p.u[:n]
+            self.halo.refresh(p, ("u", "upred"))
+            self.u_from_rho = False
         apply_eos(e.kind, e.gamma, e.cs0, e.rho0, p.rho, p.upred, p.P, p.cs, active_idx)
         self.halo.refresh(p, self.scheme.pass_("eos").refresh_after)
         self.signal_speeds()
@@ -200,10 +209,13 @@ class Solver:
         sch = self.scheme
         force_pass(bd.core(sch, p), self.fac, bd.step(sch, p, active), self._nb(),
                    bd.visc(sch, p), bd.diff(sch, p), bd.mhd(sch, p), bd.clean(sch, p, self.ch))
-        if not sch.evolves_u:
-            p.udot[:] = 0.0
-            p.udot_id[:] = 0.0
         n = p.n_local
+        if sch.drops_heat:
+            # P = P(rho): u is the compressional energy e(rho), moved by the ideal p dV rate
+            # alone; the dissipative heat leaves the gas and is booked as Q_lost (physics.md 10)
+            act = np.flatnonzero(active[:n])
+            p.dQlost[act] = p.mass[act] * (p.udot[act] - p.udot_id[act])
+            p.udot[act] = p.udot_id[act]
         a2 = np.einsum("ij,ij->i", p.acc[:n], p.acc[:n])
         with np.errstate(divide="ignore"):
             dt_acc = sch.eta_acc * np.sqrt(p.h[:n] / np.sqrt(a2))

@@ -150,7 +150,8 @@ LOG_COLUMNS: dict[str, tuple[Unit, str]] = {
     "dt": (TIME, "the step's time-step"),
     "n_active": ("count", "particles advanced in the step"),
     "E_kin": (ENERGY, "kinetic energy, sum m v^2 / 2"),
-    "E_therm": (ENERGY, "thermal energy, sum m u"),
+    "E_therm": (ENERGY, "thermal energy, sum m u (an EOS without u: the compressional energy, "
+                        "physics.md 10)"),
     "E_mag": (ENERGY, "magnetic energy, sum m B^2 / (2 rho) (mu0 = 1)"),
     "E_pot": (ENERGY, "gravitational potential energy; 0 until self-gravity exists"),
     "E_tot": (ENERGY, "E_kin + E_therm + E_mag + E_pot"),
@@ -170,6 +171,8 @@ LOG_COLUMNS: dict[str, tuple[Unit, str]] = {
     "W_tensile": (ENERGY, "work done so far by the tensile-instability correction (physics.md 5.3)"),
     "E_psi": (ENERGY, "energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)"),
     "rho_max": (DENSITY, "largest density of any particle (time.rho_max_stop ends the run on it)"),
+    "Q_lost": (ENERGY, "heat of AV, resistivity and conduction dropped so far by an EOS without u "
+                       "(isothermal, barotropic; physics.md 10)"),
 }
 
 

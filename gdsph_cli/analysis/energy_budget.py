@@ -9,7 +9,7 @@ E_tot at the rate R = R_W (+ R_G for the paper's GDSPH compression weight):
 (tests/mhd/test_induction_energy.py proves the identity to round-off). Here R is evaluated on a
 full-state snapshot (output.fields: all), by a brute-force pair sum from the kernel's definition
 and drho/dt by central differences of a tight density solve, independent of the pair loop; its
-time integral is what the budget E_tot + E_psi + E_clean - W_tensile cannot close.
+time integral is what the budget E_tot + E_psi + E_clean - W_tensile (+ Q_lost) cannot close.
 """
 from __future__ import annotations
 
@@ -94,9 +94,11 @@ def residual_rate(cfg, arrays, box, periodic, delta=1e-5) -> dict:
 
 
 def conserved_sum(log: dict) -> np.ndarray:
-    """S = E_tot + E_psi + E_clean - W_tensile per log.csv row (docs/physics.md 10): constant up
-    to the time-integration error and the residual R of ``residual_rate``."""
-    return log["E_tot"] + log["E_psi"] + log["E_clean"] - log["W_tensile"]
+    """S = E_tot + E_psi + E_clean - W_tensile + Q_lost per log.csv row (docs/physics.md 10):
+    constant up to the time-integration error and the residual R of ``residual_rate`` (Q_lost
+    is 0 for an adiabatic gas; a log.csv without the column counts it as 0)."""
+    lost = log["Q_lost"] if "Q_lost" in log else 0.0
+    return log["E_tot"] + log["E_psi"] + log["E_clean"] - log["W_tensile"] + lost
 
 
 def explained_residual(cfg, snapshots, log: dict):

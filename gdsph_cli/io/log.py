@@ -20,6 +20,7 @@ COLUMNS: tuple[str, ...] = (
     "W_tensile",        # work done by the (non-conservative) tensile correction so far
     "E_psi",            # energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)
     "rho_max",          # the largest density (collapse: time.rho_max_stop ends the run on it)
+    "Q_lost",           # dissipative heat dropped so far by an EOS without u (physics.md 10)
 )
 INT_COLUMNS = frozenset({"step", "n_active"})
 HEADER = ",".join(COLUMNS) + "\n"
@@ -41,14 +42,18 @@ def read_log(path: str) -> list[dict]:
     """Rows of a log.csv as dicts of float / int (for tests and analysis)."""
     with open(path, encoding="utf-8") as fh:
         lines = fh.read().splitlines()
-    if not lines or lines[0] + "\n" != HEADER:
+    cols = tuple(lines[0].split(",")) if lines else ()
+    # an older gdsph's log.csv has the first columns of today's: the rest read as 0
+    if not cols or len(cols) > len(COLUMNS) or cols != COLUMNS[:len(cols)]:
         raise InputError(f"{path}: not a gdsph log.csv; expected the header line {HEADER.strip()}")
     rows = []
     for line in lines[1:]:
         cells = line.split(",")
-        if len(cells) != len(COLUMNS):
+        if len(cells) != len(cols):
             continue
-        rows.append({c: int(v) if c in INT_COLUMNS else float(v) for c, v in zip(COLUMNS, cells)})
+        r = dict.fromkeys(COLUMNS[len(cols):], 0.0)
+        r.update({c: int(v) if c in INT_COLUMNS else float(v) for c, v in zip(cols, cells)})
+        rows.append(r)
     return rows
 
 
@@ -69,8 +74,24 @@ class LogWriter:
     def _check_header(self) -> None:
         with open(self.path, encoding="utf-8") as fh:
             first = fh.readline()
-        if first != HEADER:
-            raise InputError(f"{self.path}: cannot append, the header is not {HEADER.strip()!r}")
+        if first == HEADER:
+            return
+        old = first.rstrip("\n").split(",")
+        if len(old) < len(COLUMNS) and tuple(old) == COLUMNS[:len(old)]:
+            self._add_columns(len(old))
+            return
+        raise InputError(f"{self.path}: cannot append, the header is not {HEADER.strip()!r}")
+
+    def _add_columns(self, n_old: int) -> None:
+        """A log.csv of an older gdsph, whose columns are the first n_old of today's: append
+        the new columns as 0 (the quantities they count were not booked then); atomic."""
+        with open(self.path, encoding="utf-8") as fh:
+            lines = fh.readlines()
+        pad = ",0" * (len(COLUMNS) - n_old)
+        out = [HEADER] + [ln.rstrip("\n") + pad + "\n" for ln in lines[1:] if ln.endswith("\n")]
+        with atomic_path(self.path) as tmp:
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.writelines(out)
 
     def _drop_partial_line(self) -> None:
         with open(self.path, "rb+") as fh:

@@ -26,7 +26,7 @@ EMPTY3 = np.zeros((0, 3))
 # kernel, formulation and the core particle fields (local + ghosts). vel is the velocity of
 # the force time (v_pred), vdr the drift velocity v^{n+1/2} (p.vel), u the predicted u.
 Core = namedtuple("Core", (
-    "kid", "sigma", "tsph", "evolve_u", "do_fa",
+    "kid", "sigma", "tsph", "do_fa",
     "pos", "vel", "vdr", "mass", "h", "rho", "P", "u", "fa",           # read
     "nngb", "divv", "vsig", "acc", "udot", "udot_id", "divv_dr"))     # written by some pass
 
@@ -74,7 +74,7 @@ def arr(p, name, vec=False):
 
 
 def core(sch, p):
-    return Core(sch.kid, sch.sigma, sch.tsph, sch.evolves_u, sch.fa,
+    return Core(sch.kid, sch.sigma, sch.tsph, sch.fa,
                 p.pos, p.vpred, p.vel, p.mass, p.h, p.rho, p.P, p.upred, arr(p, "fa"),
                 p.nngb, p.divv, p.vsig, p.acc, p.udot, p.udot_id, p.divv_dr)
 

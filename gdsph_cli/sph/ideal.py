@@ -38,11 +38,10 @@ def pdv_pair(Xa, Gb, wdotr):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def ideal_rates_pass(core, fac, step, nb, mhd):
-    """udot_id (if u evolves), dBdt_id (MHD) and divv_dr of the active local particles, with
+    """udot_id, dBdt_id (MHD) and divv_dr of the active local particles, with
     the drift velocity core.vdr (bundles: core, pair factors, step, neighbour lists, MHD)."""
     kid = core.kid
     tsph = core.tsph
-    evolve_u = core.evolve_u
     do_fa = core.do_fa
     pos = core.pos
     vdr = core.vdr
@@ -104,8 +103,7 @@ def ideal_rates_pass(core, fac, step, nb, mhd):
                 e2 = wa2 - vdr[b, 2]
                 wdotr = e0 * dx + e1 * dy + e2 * dz
                 dv -= mb * IR[b] * Gk * wdotr
-                if evolve_u:
-                    du += mb * Gk * pdv_pair(Xa, G[b], wdotr)
+                du += mb * Gk * pdv_pair(Xa, G[b], wdotr)
                 if do_mhd:
                     BagW = (Bax * dx + Bay * dy + Baz * dz) * Gk
                     wm = antisym_weight(tsph, mb, IRa, IR[b])
@@ -115,8 +113,7 @@ def ideal_rates_pass(core, fac, step, nb, mhd):
                     by += iy
                     bz += iz
             divv_dr[a] = dv
-            if evolve_u:
-                udot_id[a] = du
+            udot_id[a] = du
             if do_mhd:
                 dBdt_id[a, 0] = bx
                 dBdt_id[a, 1] = by

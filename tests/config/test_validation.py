@@ -276,7 +276,8 @@ def test_features_are_particle_field_features(fake_generator):
     assert "mhd" not in C.features(cfg) and "cleaning" not in C.features(cfg)
     assert "gravity" not in C.features(cfg)
     cfg = C.config_from_dict({"ic": {"generator": "fake_tube"}, "mhd": {"enabled": True},
-                              "gravity": {"enabled": True}, "time": {"block_steps": True}},
+                              "gravity": {"enabled": True}, "time": {"block_steps": True},
+                              "eos": {"type": "isothermal", "cs0": 1.0}},
                              "x.yaml")
     assert C.features(cfg) == {f.feature for f in FIELDS}
 

@@ -20,11 +20,6 @@ def test_de_drho_is_P_over_rho2(kind):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "E_therm = sum m e(rho_sum) is not what the SPH p dV operator integrates: measured 1.8e-2 "
-    "(isothermal) / 2.0e-2 (barotropic) of |E_pot(0)|; the same gap between sum m u and "
-    "sum m e(rho_sum) in an adiabatic gamma = 1.01 run is 1.1e-2 while that run conserves "
-    "E_tot to 1.9e-4. Fix: integrate u with the ideal p dV rate as the compressional energy"))
 @pytest.mark.parametrize("kind", ["isothermal", "barotropic"])
 def test_isothermal_sphere_conserves_E_tot_without_dissipation(run_scene, read_log, kind):
     """A uniform sphere at cs0^2 = 0.1 GM/R collapses and bounces: without AV (the only heat
@@ -44,3 +39,34 @@ def test_isothermal_sphere_conserves_E_tot_without_dissipation(run_scene, read_l
     print(kind, "max |dE|/|E_pot(0)|", dE, "compressional energy moved", work)
     assert work > 0.02          # the gas was compressed: e(rho) took part
     assert dE < 2e-3
+
+
+def test_isothermal_sphere_books_the_dropped_heat(run_scene, read_log, tmp_path):
+    """The same isothermal sphere with AV and block time-steps: u starts as the compressional
+    energy e(rho) of the first density (E_therm(0) = sum m e(rho), independently from the
+    snapshot's Density), the viscous heat leaves the gas, and E_tot + Q_lost (the heat booked
+    by the trapezoid of sum m (du/dt - du/dt_ideal)) is conserved to the leapfrog error."""
+    import h5py
+
+    from gdsph_cli.eos import EOS_IDS as IDS
+    d = {"ic": {"generator": "cold-sphere", "nx": 16, "neighbours": 58},
+         "sph": {"kernel": "cubic", "neighbours": 58}, "eos": {"type": "isothermal", "cs0": 0.3},
+         "gravity": {"enabled": True, "G": 1.0},
+         "time": {"t_end": 0.8, "eta_acc": 0.0875, "block_steps": True},
+         "output": {"snapshot_dt": 0.8}}
+    out = run_scene(d, "iso_av")
+    log = read_log(out / "log.csv")
+    with h5py.File(next(out.glob("snapshot_0000*")), "r") as f:
+        m = f["PartType0/Masses"][:]
+        rho = f["PartType0/Density"][:]
+    e0 = float(np.sum(m * compressional_energy(EOSParams(IDS["isothermal"], 5 / 3, 0.3, 1.0), rho)))
+    assert log["E_therm"][0] == pytest.approx(e0, rel=1e-12, abs=1e-14)
+    Epot0 = abs(log["E_pot"][0])
+    # rows where every particle is synchronised: only there is E_pot exact (physics.md 5.7)
+    syn = log["n_active"] == log["n_active"].max()
+    S = (log["E_tot"] + log["Q_lost"])[syn]
+    dS = np.abs(S - S[0]).max() / Epot0
+    lost = log["Q_lost"][-1] / Epot0
+    print("Q_lost / |E_pot(0)|", lost, "max |d(E_tot + Q_lost)|", dS, "rows", syn.sum())
+    assert dS < 5e-4             # the budget closes with the booked heat ...
+    assert lost > 3 * dS         # ... and the heat is larger than what it leaves open

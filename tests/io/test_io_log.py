@@ -8,7 +8,7 @@ from gdsph_cli.errors import InputError
 from gdsph_cli.io.log import COLUMNS, LogWriter, read_log
 
 EXPECTED = ("time,step,dt,n_active,E_kin,E_therm,E_mag,E_pot,E_tot,px,py,pz,Lx,Ly,Lz,"
-            "divB_mean,divB_max,wall_s,updates_per_s,E_clean,W_tensile,E_psi,rho_max")
+            "divB_mean,divB_max,wall_s,updates_per_s,E_clean,W_tensile,E_psi,rho_max,Q_lost")
 
 
 def _row(step, rng):
@@ -93,3 +93,35 @@ def test_append_creates_new_and_rejects_foreign(tmp_path):
     other.write_text("a,b\n1,2\n")
     with pytest.raises(InputError, match="header"):
         LogWriter(str(other), append=True)
+
+
+def test_restart_appends_to_an_older_log_with_fewer_columns(tmp_path):
+    """A log.csv written before a column was added (its columns a prefix of today's) takes the
+    new columns as 0 on a restart, its rows kept bit for bit."""
+    rng = np.random.default_rng(5)
+    path = tmp_path / "log.csv"
+    old = COLUMNS[:-1]
+    rows = [_row(s, rng) for s in range(3)]
+    with open(path, "w") as fh:
+        fh.write(",".join(old) + "\n")
+        for r in rows:
+            fh.write(",".join("%d" % r[c] if c in ("step", "n_active") else "%.17g" % r[c]
+                              for c in old) + "\n")
+    w = LogWriter(str(path), append=True)
+    w.write(rows[0] | {"step": 3})
+    w.close()
+    back = read_log(str(path))
+    assert len(back) == 4
+    for r, b in zip(rows, back):
+        assert all(b[c] == r[c] for c in old)
+        assert b[COLUMNS[-1]] == 0.0
+
+
+def test_an_older_log_reads_with_the_new_columns_as_zero(tmp_path):
+    path = tmp_path / "log.csv"
+    path.write_text(",".join(COLUMNS[:-1]) + "\n" + ",".join(["1"] * (len(COLUMNS) - 1)) + "\n")
+    (row,) = read_log(str(path))
+    assert row[COLUMNS[0]] == 1.0 and row[COLUMNS[-1]] == 0.0
+    path.write_text("time,bogus\n1,2\n")
+    with pytest.raises(InputError, match="not a gdsph log.csv"):
+        read_log(str(path))
