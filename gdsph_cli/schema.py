@@ -125,7 +125,7 @@ class TimeConfig:
     eta_acc: float = setting(0.175, POSITIVE)
     eta_diff: float = setting(0.1, POSITIVE)
     dt_max: Optional[float] = setting(None, POSITIVE)
-    block_steps: bool = False           # hierarchical block time-steps, physics.md 9.3
+    block_steps: bool = True            # hierarchical block time-steps, physics.md 9.3
     rho_max_stop: Optional[float] = setting(None, POSITIVE)   # stop once the densest particle reaches it
 
 

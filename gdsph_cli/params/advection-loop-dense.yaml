@@ -11,6 +11,7 @@ ic:
 mhd:
   enabled: true       # the loop is a passive field: cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 20.0         # 20 crossings of the box, as the paper
 output:
   dir: out/advection-loop-dense

@@ -11,6 +11,7 @@ ic:
 mhd:
   enabled: true       # the wave is magnetic; cleaning, resistivity and the tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 5.0          # five wave periods (period = lambda / v_A = 1)
 output:
   dir: out/alfven-wave

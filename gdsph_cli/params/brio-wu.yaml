@@ -17,6 +17,7 @@ eos:
 mhd:
   enabled: true       # cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 0.2          # Brio & Wu's time, that of the reference solution
 output:
   dir: out/brio-wu

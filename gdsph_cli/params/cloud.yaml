@@ -20,7 +20,7 @@ gravity:
 time:
   t_end: 6e4 yr               # ~2 t_ff: a bound; rho_max_stop ends the run first
   rho_max_stop: 1e-12 g/cm^3  # jet launching (paper Sect. 4)
-  block_steps: true           # the core needs 2^10 shorter steps than the medium
+  # block time-steps (the default): the core needs 2^10 shorter steps than the medium
 output:
   dir: out/cloud
   snapshot_dt: 1500 yr        # 0.05 t_ff

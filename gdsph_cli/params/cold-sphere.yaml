@@ -13,6 +13,7 @@ gravity:
 diffusion:
   thermal: false    # no shear, no mixing: nothing for it to do
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 1.05       # 0.945 t_ff: r_half has fallen to ~1/4 of its start
 output:
   dir: out/cold-sphere

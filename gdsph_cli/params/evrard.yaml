@@ -10,7 +10,7 @@ gravity:
   G: 1.0            # dimensionless scene (G = M = R = 1)
 time:
   t_end: 3.0        # Evrard's energy curves run to t = 3
-  block_steps: true # the bounce needs 2^5 shorter steps in the core than at the edge
+  # block time-steps (the default): the bounce needs 2^5 shorter steps in the core than at the edge
 output:
   dir: out/evrard
   snapshot_dt: 0.1  # profiles at t = 0.8 and the energy curves

@@ -10,6 +10,7 @@ ic:
   nz_layers: 8        # half the default 16, for speed; hcp: multiples of 8 fit the inner lattice best (ics/kh.py)
   interface: smooth   # McNally et al. (2012) eq. (1) profiles: a converging reference, unlike the sharp contact
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 2.0          # growth rate 4 pi sqrt(2) / 3 = 5.9 (Chandrasekhar 1961): the linear phase and saturation
 output:
   dir: out/kh-smooth

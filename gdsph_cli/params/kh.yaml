@@ -10,6 +10,7 @@ ic:
   generator: kh
   nz_layers: 8        # half the default 16, for speed; hcp: multiples of 8 fit the inner lattice best (ics/kh.py)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 2.0          # growth rate 4 pi sqrt(2) / 3 = 5.9 (Chandrasekhar 1961): the linear phase and saturation
 output:
   dir: out/kh

@@ -10,6 +10,7 @@ ic:
 mhd:
   enabled: true       # cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 0.02         # the time of the paper's Fig. 8 slices (docs/validation/blast)
 output:
   dir: out/mhd-blast

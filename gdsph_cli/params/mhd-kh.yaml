@@ -11,6 +11,7 @@ ic:
 mhd:
   enabled: true       # cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 3.2          # the last time of the paper's Figs. 9-10
 output:
   dir: out/mhd-kh

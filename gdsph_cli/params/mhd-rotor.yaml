@@ -14,6 +14,7 @@ eos:
 mhd:
   enabled: true       # cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 0.15         # Toth (2000) and the paper's Fig. 7
 output:
   dir: out/mhd-rotor

@@ -10,6 +10,8 @@ ic:
   nx: 64              # the paper used 128, 256, 512 ([128, 148, 12] ...; the default is 256)
 mhd:
   enabled: true       # cleaning, resistivity, tensile correction at their defaults (paper Sect. 3)
+time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
 output:
   dir: out/orszag-tang
   snapshot_dt: 0.1    # ten snapshots to t = 1 (docs/validation/orszag_tang reads t = 0.25, 0.5, 0.75, 1)

@@ -6,6 +6,7 @@
 ic:
   generator: sedov
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 0.035        # R = 1.1517 (E t^2 / rho)^(1/5) (Sedov 1959, gamma = 5/3) reaches 0.3 at t = 0.0346
 output:
   dir: out/sedov

@@ -7,6 +7,7 @@
 ic:
   generator: sod
 time:
+  block_steps: false  # one global step, as this scene's validation was measured (docs/validation)
   t_end: 0.2          # the usual Sod time (Sod 1978); scripts/validate/sod.py compares it with the exact solution
 output:
   dir: out/sod

@@ -255,12 +255,12 @@ def test_nx_flat_in_ic(fake_generator):
 # --- features (design.md "Features") ------------------------------------------------
 
 @pytest.mark.parametrize("sph,visc,diff,expected", [
-    ({}, {}, {}, {"core", "fa", "av_switch", "diffusion"}),
-    ({"formulation": "tsph"}, {}, {}, {"core", "av_switch", "diffusion"}),
-    ({"fa_correction": False}, {}, {}, {"core", "av_switch", "diffusion"}),
-    ({}, {"switch": "none"}, {}, {"core", "fa", "diffusion"}),
-    ({}, {"enabled": False}, {"thermal": False}, {"core", "fa"}),
-    ({}, {}, {"thermal": False, "shock": True}, {"core", "fa", "av_switch", "diffusion"}),
+    ({}, {}, {}, {"core", "fa", "av_switch", "diffusion", "block"}),
+    ({"formulation": "tsph"}, {}, {}, {"core", "av_switch", "diffusion", "block"}),
+    ({"fa_correction": False}, {}, {}, {"core", "av_switch", "diffusion", "block"}),
+    ({}, {"switch": "none"}, {}, {"core", "fa", "diffusion", "block"}),
+    ({}, {"enabled": False}, {"thermal": False}, {"core", "fa", "block"}),
+    ({}, {}, {"thermal": False, "shock": True}, {"core", "fa", "av_switch", "diffusion", "block"}),
 ])
 def test_features(fake_generator, sph, visc, diff, expected):
     cfg = C.config_from_dict({"ic": {"generator": "fake_tube"}, "sph": sph, "viscosity": visc,

@@ -47,7 +47,9 @@ def test_cold_sphere_falls_on_the_cycloid(run_scene, read_log, formulation):
     assert log["E_pot"][0] == pytest.approx(-0.6, rel=0.02)
     # energy: the time-integration error of the default eta_acc (it falls as dt^2,
     # test_cold_sphere_energy_converges); measured 3.5e-3 at nx = 16
-    keep = log["time"] <= np.interp(-0.3, -q, t)
+    # with block time-steps (the default) only rows where every particle is synchronised
+    # have an exact E_pot (physics.md 5.7)
+    keep = (log["time"] <= np.interp(-0.3, -q, t)) & (log["n_active"] == log["n_active"].max())
     dE = np.abs(log["E_tot"][keep] - log["E_tot"][0]).max()
     print(formulation, "max |dE| / |E_pot(0)| =", dE / abs(log["E_pot"][0]))
     assert dE < 5e-3 * abs(log["E_pot"][0])
