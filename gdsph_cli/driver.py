@@ -728,5 +728,11 @@ def restart(path: str, overrides=(), quiet: bool = False) -> int:
                          f"taken at an output time to switch)")
     if comm.rank == 0:
         config_mod.dump_config(cfg, os.path.join(outdir, "used_params.yaml"))
-    return Run(cfg, outdir, quiet, parts, box, periodic, st, restarted=True, comm=comm,
-               scheme=scheme).execute()
+    run = Run(cfg, outdir, quiet, parts, box, periodic, st, restarted=True, comm=comm,
+              scheme=scheme)
+    if scheme.drops_heat and "dQlost" not in cs.names:
+        # an isothermal/barotropic checkpoint of a gdsph that did not carry u (E_therm was
+        # sum m e(rho)): u restarts as e(rho) at the first EOS pass, so E_therm goes on
+        # continuously (to the first step's p dV work) and Q_lost counts from here
+        run.solver.u_from_rho = True
+    return run.execute()

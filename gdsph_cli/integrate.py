@@ -16,10 +16,9 @@ destroyed the nx = 128 advection loop by t = 9 (docs/validation/advection_loop/R
 With the trapezoid over the drift, both ends at v^{n+1/2}, u and B move like r: neutral.
 The same holds for h's drifted guess (kept wherever rho changes by less than the h
 tolerance): it takes div v^{n+1/2} at r^n (sph/ideal.py), not the predicted velocity's.
-The kicks act on the active set only; today every particle is active every step (one
-global dt, the minimum over particles). Block time-steps (physics.md 9.3) will put
-particles on power-of-two rungs and pass the active mask of the current sub-step; the
-passes already take that mask.
+This module is the global step (time.block_steps: false): every particle is active every
+step, with one dt, the minimum over particles. The block time-steps of physics.md 9.3
+(integrate_block.py) use the same kicks and trapezoids per particle on its own rung.
 """
 from __future__ import annotations
 
@@ -31,25 +30,26 @@ from numba import njit, prange
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def kick(vel, u, acc, udot, dt_half, idx, evolve_u):
+def kick(vel, u, acc, udot, dt_half, idx, with_u):
+    """v += dt/2 a; with_u: u += dt/2 du/dt too (the closing kick; the opening one moves u
+    by the trapezoid over the drift, kdk_step)."""
     for k in prange(idx.shape[0]):
         i = idx[k]
         vel[i, 0] += dt_half * acc[i, 0]
         vel[i, 1] += dt_half * acc[i, 1]
         vel[i, 2] += dt_half * acc[i, 2]
-        if evolve_u:
+        if with_u:
             u[i] += dt_half * udot[i]
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def predict(vel, u, vpred, upred, acc, udot, dt_half, idx, evolve_u):
-    """X_pred = X^{n+1/2} + dt/2 Xdot^n = X^n + dt Xdot^n."""
+def predict(vel, vpred, acc, dt_half, idx):
+    """v_pred = v^{n+1/2} + dt/2 a^n = v^n + dt a^n (u, B, psi/c_h: the trapezoid, kdk_step)."""
     for k in prange(idx.shape[0]):
         i = idx[k]
         vpred[i, 0] = vel[i, 0] + dt_half * acc[i, 0]
         vpred[i, 1] = vel[i, 1] + dt_half * acc[i, 1]
         vpred[i, 2] = vel[i, 2] + dt_half * acc[i, 2]
-        upred[i] = u[i] + dt_half * udot[i] if evolve_u else u[i]
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -122,7 +122,7 @@ def global_dt(parts, dt_max=None) -> float:
 @dataclass(frozen=True)
 class StepReport:
     """What a step returns: the new time and this rank's energy terms of the step's budget
-    (physics.md 10; the driver sums them over the ranks into E_clean and W_tensile)."""
+    (physics.md 10; the driver sums them over the ranks into E_clean, W_tensile and Q_lost)."""
     time: float
     clean_removed: float = 0.0      # energy the psi damping removed over the step
     tensile_work: float = 0.0       # work of the tensile correction over the step
@@ -154,7 +154,7 @@ def kdk_step(solver, time: float, dt: float, sort: bool = True) -> StepReport:
     kicked = {x: p.arrays[xd][:n] - p.arrays[xi][:n] for x, _, xd, xi in fields}
     kick(p.vel, p.u, p.acc, p.udot, half, idx, False)
     tens0 = _tensile_power(sch, p, n)          # v^{n+1/2} . a_T^n
-    predict(p.vel, p.u, p.vpred, p.upred, p.acc, p.udot, half, idx, False)
+    predict(p.vel, p.vpred, p.acc, half, idx)
     solver.ideal_rates(idx)
     for x, xp, xd, xi in fields:
         rate = kicked[x] + p.arrays[xi][:n]

@@ -88,8 +88,8 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("gq", 1, F8, "gravity", True, "zeta/Omega of the softening's grad-h term (PM07)"),
     # --- an EOS without u (isothermal, barotropic; physics.md 10) -------------------------
     FieldSpec("dQlost", 1, F8, "heat_dropped", False,
-              "m (du/dt - du/dt_ideal): the rate at which the heat of AV, resistivity and "
-              "conduction is dropped (u carries only the compressional energy)"),
+              "m (du/dt - du/dt_ideal): the rate at which the heat of AV and resistivity is "
+              "dropped (u carries only the compressional energy)"),
 )
 
 FIELD_BY_NAME = {f.name: f for f in FIELDS}

@@ -319,7 +319,7 @@ class Solver:
         with self._timed("neighbours"):
             self.prepare_neighbours(sort)
         # the active set is chosen after migration and sorting, which re-order particles
-        # (block time-steps will pass a rung-selection callable here)
+        # (block time-steps pass a rung-selection callable, integrate_block.block_step)
         active = np.ones(p.n_local, dtype=np.bool_) if active is None else active(p)
         with self._timed("density"):
             self.density(active)

@@ -171,7 +171,7 @@ LOG_COLUMNS: dict[str, tuple[Unit, str]] = {
     "W_tensile": (ENERGY, "work done so far by the tensile-instability correction (physics.md 5.3)"),
     "E_psi": (ENERGY, "energy held in the cleaning field, sum m (psi/c_h)^2 / (2 rho)"),
     "rho_max": (DENSITY, "largest density of any particle (time.rho_max_stop ends the run on it)"),
-    "Q_lost": (ENERGY, "heat of AV, resistivity and conduction dropped so far by an EOS without u "
+    "Q_lost": (ENERGY, "heat of AV and resistivity dropped so far by an EOS without u "
                        "(isothermal, barotropic; physics.md 10)"),
 }
 

@@ -394,7 +394,11 @@ def write_from_snapshot(snap, out: str, mu: float = 1.0) -> list[str]:
     gas[:, 1:4] = pos
     gas[:, 4:7] = np.asarray(a["vel"]) / tv
     gas[:, 7] = a.get("rho", zeros)
-    u_cgs = np.asarray(a["u"]) * (su.length_cm / su.time_s) ** 2
+    u = np.asarray(a["u"])
+    if (cfg.get("eos") or {}).get("type", "adiabatic") != "adiabatic" and "P" in a and "rho" in a:
+        # an EOS without u: u holds the compressional energy, the temperature is P/rho's
+        u = np.asarray(a["P"]) / ((gamma - 1.0) * np.asarray(a["rho"]))
+    u_cgs = u * (su.length_cm / su.time_s) ** 2
     gas[:, 8] = u_to_temperature(u_cgs, gamma, mu)
     gas[:, 9] = h if eps is None else float(eps)   # GASOLINE reads hsmooth as the softening
     gas[:, 10] = 0.0

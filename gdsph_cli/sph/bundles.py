@@ -74,8 +74,12 @@ def arr(p, name, vec=False):
 
 
 def core(sch, p):
+    # u as the passes read it (conduction, the shock-normal estimate): with an EOS without u,
+    # u is the compressional energy, not heat, so they read a uniform 1 (no conduction; the
+    # normal along grad rho), as when u was not integrated (physics.md 5.7)
+    u = np.ones(p.n_total) if sch.drops_heat else p.upred
     return Core(sch.kid, sch.sigma, sch.tsph, sch.fa,
-                p.pos, p.vpred, p.vel, p.mass, p.h, p.rho, p.P, p.upred, arr(p, "fa"),
+                p.pos, p.vpred, p.vel, p.mass, p.h, p.rho, p.P, u, arr(p, "fa"),
                 p.nngb, p.divv, p.vsig, p.acc, p.udot, p.udot_id, p.divv_dr)
 
 

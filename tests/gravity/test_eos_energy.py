@@ -31,7 +31,8 @@ def test_isothermal_sphere_conserves_E_tot_without_dissipation(run_scene, read_l
          "sph": {"kernel": "cubic", "neighbours": 58}, "eos": eos,
          "viscosity": {"enabled": False}, "diffusion": {"thermal": False},
          "gravity": {"enabled": True, "G": 1.0},
-         "time": {"t_end": 0.8, "eta_acc": 0.0875}, "output": {"snapshot_dt": 0.8}}
+         "time": {"t_end": 0.8, "eta_acc": 0.0875, "block_steps": False},
+         "output": {"snapshot_dt": 0.8}}
     log = read_log(run_scene(d, f"iso_{kind}") / "log.csv")
     E = log["E_tot"]
     dE = np.abs(E - E[0]).max() / abs(log["E_pot"][0])
@@ -52,7 +53,7 @@ def test_isothermal_sphere_books_the_dropped_heat(run_scene, read_log, tmp_path)
     d = {"ic": {"generator": "cold-sphere", "nx": 16, "neighbours": 58},
          "sph": {"kernel": "cubic", "neighbours": 58}, "eos": {"type": "isothermal", "cs0": 0.3},
          "gravity": {"enabled": True, "G": 1.0},
-         "time": {"t_end": 0.8, "eta_acc": 0.0875, "block_steps": True},
+         "time": {"t_end": 0.8, "eta_acc": 0.044, "block_steps": True},
          "output": {"snapshot_dt": 0.8}}
     out = run_scene(d, "iso_av")
     log = read_log(out / "log.csv")
@@ -68,5 +69,5 @@ def test_isothermal_sphere_books_the_dropped_heat(run_scene, read_log, tmp_path)
     dS = np.abs(S - S[0]).max() / Epot0
     lost = log["Q_lost"][-1] / Epot0
     print("Q_lost / |E_pot(0)|", lost, "max |d(E_tot + Q_lost)|", dS, "rows", syn.sum())
-    assert dS < 5e-4             # the budget closes with the booked heat ...
-    assert lost > 3 * dS         # ... and the heat is larger than what it leaves open
+    assert dS < 2e-4             # the budget closes with the booked heat (leapfrog error) ...
+    assert lost > 5 * dS         # ... and the heat is well above what it leaves open

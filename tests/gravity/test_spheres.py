@@ -65,7 +65,8 @@ def test_cold_sphere_energy_converges(run_scene, read_log):
         d = {"ic": {"generator": "cold-sphere", "nx": 16, "neighbours": 58},
              "sph": {"kernel": "cubic", "neighbours": 58},
              "gravity": {"enabled": True, "G": 1.0}, "diffusion": {"thermal": False},
-             "time": {"t_end": 0.9, "eta_acc": eta}, "output": {"snapshot_dt": 0.9}}
+             "time": {"t_end": 0.9, "eta_acc": eta, "block_steps": False},   # one dt: dt^2
+             "output": {"snapshot_dt": 0.9}}
         log = read_log(run_scene(d, f"cold_e{eta}") / "log.csv")
         err.append(np.abs(log["E_tot"] - log["E_tot"][0]).max() / abs(log["E_pot"][0]))
     print("max |dE|/|E_pot(0)| for eta_acc 0.175, 0.0875, 0.04375:", err)

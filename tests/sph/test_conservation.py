@@ -9,7 +9,8 @@ import pytest
 def test_momentum_conserved_to_roundoff_kh(run_scene, read_log, formulation):
     d = {"ic": {"generator": "kh", "nx": 24, "nz_layers": 6, "interface": "sharp"},
          "sph": {"formulation": formulation, "kernel": "cubic", "neighbours": 58},
-         "time": {"t_end": 10.0, "max_steps": 20}}
+         # one global dt: every pair's equal and opposite forces act in the same kick
+         "time": {"t_end": 10.0, "max_steps": 20, "block_steps": False}}
     out = run_scene(d, f"kh_{formulation}")
     log = read_log(out / "log.csv")
     from gdsph_cli.io.snapshot import read_snapshot
