@@ -71,3 +71,47 @@ def test_isothermal_sphere_books_the_dropped_heat(run_scene, read_log, tmp_path)
     print("Q_lost / |E_pot(0)|", lost, "max |d(E_tot + Q_lost)|", dS, "rows", syn.sum())
     assert dS < 2e-4             # the budget closes with the booked heat (leapfrog error) ...
     assert lost > 5 * dS         # ... and the heat is well above what it leaves open
+
+
+def test_checkpoint_without_carried_u_restarts_with_u_from_rho(tmp_path):
+    """A checkpoint of an isothermal run written before u was carried (no dQlost, u = the IC's
+    value): the restart sets u = e(rho) at its first EOS pass, so E_therm goes on from the
+    checkpoint's sum m e(rho) (what that gdsph logged, to one step's p dV work), and from there
+    E_tot changes as in the straight run of the same 20 steps."""
+    import h5py
+
+    from gdsph_cli import config as config_mod, driver
+    from gdsph_cli.analysis.runs import log_columns
+
+    def cfg(out, steps):
+        return config_mod.config_from_dict({
+            "ic": {"generator": "cold-sphere", "nx": 12, "neighbours": 58},
+            "sph": {"kernel": "cubic", "neighbours": 58},
+            "eos": {"type": "isothermal", "cs0": 0.3},
+            "viscosity": {"enabled": False}, "diffusion": {"thermal": False},
+            "gravity": {"enabled": True, "G": 1.0},
+            "time": {"t_end": 5.0, "max_steps": steps, "block_steps": False},
+            "output": {"dir": str(out)}}, "<test>")
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    assert driver.run(cfg(straight, 20), outdir=str(straight), quiet=True) == 0
+    assert driver.run(cfg(split, 10), outdir=str(split), quiet=True) == 0
+    ck = split / "checkpoint_0000.h5"
+    with h5py.File(ck, "r+") as f:             # as an older gdsph wrote it
+        del f["Particles/dQlost"]
+        f["Particles/u"][...] = 0.0
+        m, rho = f["Particles/mass"][:], f["Particles/rho"][:]
+    # what that gdsph logged as E_therm at the checkpoint: sum m e(rho)
+    e_ck = float(np.sum(m * compressional_energy(EOSParams(EOS_IDS["isothermal"], 5 / 3, 0.3, 1.0), rho)))
+    assert driver.restart(str(ck), ["time.max_steps=20"], quiet=True) == 0
+    a, b = log_columns(straight), log_columns(split)
+    assert np.array_equal(a["step"], b["step"])
+    E0 = abs(a["E_pot"][0])
+    k = int(np.flatnonzero(b["step"] == 11)[0])
+    one = abs(a["E_therm"][k - 1] - a["E_therm"][k - 2])     # one step's change of E_therm
+    assert abs(b["E_therm"][k] - e_ck) < 3 * one
+    # from there E_tot moves as in the straight run (the leapfrog's error of this collapse)
+    dE_a = a["E_tot"][k:] - a["E_tot"][k]
+    dE_b = b["E_tot"][k:] - b["E_tot"][k]
+    assert np.abs(dE_b - dE_a).max() < 2e-4 * E0
+    # u does not enter an isothermal gas's dynamics: the restart is exact in them
+    assert np.array_equal(b["E_pot"], a["E_pot"]) and np.array_equal(b["E_kin"], a["E_kin"])
