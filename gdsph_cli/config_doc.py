@@ -76,6 +76,9 @@ MEANINGS: dict[str, str] = {
     "time.courant": "Courant factor eta_C (physics.md 9.2)",
     "time.eta_acc": "acceleration time-step factor, dt <= eta_acc sqrt(h / |a|) (physics.md 9.2)",
     "time.eta_diff": "diffusion time-step factor, dt <= 2 eta_diff h^2 / (kappa rho) (physics.md 9.2)",
+    "time.diffusion_dt_pairs": "pairs whose kappa sets the diffusion time-step: all (gather and "
+                               "scatter, as GASOLINE) or gather (r < 2 h_a only: a scatter-only "
+                               "neighbour has h_b > h_a and couples ~(h_a/h_b)^3 as weakly; physics.md 9.2)",
     "time.dt_max": "largest time-step (null: no cap)",
     "time.block_steps": "hierarchical block time-steps: power-of-two rungs, only the particles of "
                         "the current rung are updated (physics.md 9.3); false: one global step",

@@ -124,6 +124,8 @@ class TimeConfig:
     courant: float = setting(0.4, Range(0.0, 1.0, lo_open=True))    # eta_C, physics.md 9.2
     eta_acc: float = setting(0.175, POSITIVE)
     eta_diff: float = setting(0.1, POSITIVE)
+    # which pairs set the diffusion time-step (physics.md 9.2): all (GASOLINE), or gather only
+    diffusion_dt_pairs: str = setting("all", Choice(("all", "gather")))
     dt_max: Optional[float] = setting(None, POSITIVE)
     block_steps: bool = True            # hierarchical block time-steps, physics.md 9.3
     rho_max_stop: Optional[float] = setting(None, POSITIVE)   # stop once the densest particle reaches it

@@ -117,6 +117,7 @@ class Scheme:
     # time-step criteria (9.2)
     courant: float
     eta_diff: float
+    diff_dt_gather: bool     # the diffusion time-step over gather pairs only (9.2)
     eta_acc: float
     block_steps: bool = False    # hierarchical block time-steps (9.3; integrate_block.py)
     passes: tuple[PassSpec, ...] = field(default=(), compare=False)
@@ -151,6 +152,7 @@ class Scheme:
             soft_kernel=g.softening == "kernel", epsilon=float(g.epsilon or 0.0),
             periodic_images=g.enabled and g.boundary == "periodic_images",
             courant=t.courant, eta_diff=t.eta_diff, eta_acc=t.eta_acc,
+            diff_dt_gather=t.diffusion_dt_pairs == "gather",
             block_steps="block" in feats)
         object.__setattr__(sch, "passes", sch._passes())
         return sch

@@ -36,7 +36,7 @@ Factors = namedtuple("Factors", ("F", "G", "IR", "X", "Xm", "iH", "gn", "vf"))
 
 # which particles a pass updates, the time-step criteria and the particles' limits; block
 # time-steps will add the rungs here
-Step = namedtuple("Step", ("active", "courant", "eta_diff", "dt"))
+Step = namedtuple("Step", ("active", "courant", "eta_diff", "diff_dt_gather", "dt"))
 
 # the h-rho iteration (sph/density.py): its constants and the rebuild flags it sets
 HRho = namedtuple("HRho", ("self_fac", "eta", "tol", "maxit", "flag"))
@@ -92,7 +92,7 @@ def factors(p, vf, mhd_on):
 
 
 def step(sch, p, active):
-    return Step(active, sch.courant, sch.eta_diff, p.dt)
+    return Step(active, sch.courant, sch.eta_diff, sch.diff_dt_gather, p.dt)
 
 
 def hrho(sch, flag):

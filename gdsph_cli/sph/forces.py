@@ -113,6 +113,7 @@ def force_pass(core, fac, step, nb, visc, diff, mhd, clean):
     active = step.active
     courant = step.courant
     eta_diff = step.eta_diff
+    diff_all = not step.diff_dt_gather
     dt = step.dt
     pstart = nb.pstart
     parts = nb.parts
@@ -259,7 +260,8 @@ def force_pass(core, fac, step, nb, visc, diff, mhd, clean):
                     if do_shock:
                         kap += kappa_shock(ha, h[b], vdotr, r2, rhoa, rho[b])
                     du += mG * kap * (ua - u[b])
-                    kmax = max(kap, kmax)
+                    # the diffusion time-step's pairs (9.2): all, or gather only (r < 2h_a)
+                    kmax = max(kap * (diff_all | (r2 < H2a)), kmax)
                 if do_mhd:
                     gx, gy, gz = Gk * dx, Gk * dy, Gk * dz
                     Bbx, Bby, Bbz = B[b, 0], B[b, 1], B[b, 2]
