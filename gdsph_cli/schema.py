@@ -126,6 +126,7 @@ class TimeConfig:
     eta_diff: float = setting(0.1, POSITIVE)
     # which pairs set the diffusion time-step (physics.md 9.2): all (GASOLINE), or gather only
     diffusion_dt_pairs: str = setting("all", Choice(("all", "gather")))
+    eta_u: Optional[float] = setting(None, POSITIVE)    # dt <= eta_u u / |du/dt| where u falls
     dt_max: Optional[float] = setting(None, POSITIVE)
     block_steps: bool = True            # hierarchical block time-steps, physics.md 9.3
     rho_max_stop: Optional[float] = setting(None, POSITIVE)   # stop once the densest particle reaches it

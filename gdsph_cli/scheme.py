@@ -118,6 +118,7 @@ class Scheme:
     courant: float
     eta_diff: float
     diff_dt_gather: bool     # the diffusion time-step over gather pairs only (9.2)
+    eta_u: float             # dt <= eta_u u / |du/dt| where u falls (9.2); 0: off
     eta_acc: float
     block_steps: bool = False    # hierarchical block time-steps (9.3; integrate_block.py)
     passes: tuple[PassSpec, ...] = field(default=(), compare=False)
@@ -152,7 +153,7 @@ class Scheme:
             soft_kernel=g.softening == "kernel", epsilon=float(g.epsilon or 0.0),
             periodic_images=g.enabled and g.boundary == "periodic_images",
             courant=t.courant, eta_diff=t.eta_diff, eta_acc=t.eta_acc,
-            diff_dt_gather=t.diffusion_dt_pairs == "gather",
+            diff_dt_gather=t.diffusion_dt_pairs == "gather", eta_u=float(t.eta_u or 0.0),
             block_steps="block" in feats)
         object.__setattr__(sch, "passes", sch._passes())
         return sch

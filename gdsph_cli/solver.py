@@ -220,6 +220,15 @@ class Solver:
         with np.errstate(divide="ignore"):
             dt_acc = sch.eta_acc * np.sqrt(p.h[:n] / np.sqrt(a2))
         np.minimum(p.dt[:n], dt_acc, out=p.dt[:n])
+        if sch.eta_u > 0.0 and not sch.drops_heat:
+            # u may fall by at most the fraction eta_u in a step (physics.md 9.2), so the
+            # predicted u, and P, stay positive where the gas expands or cools fast
+            act = np.flatnonzero(active[:n])
+            ud = p.udot[act]
+            fall = ud < 0.0
+            dt_u = np.full(act.size, np.inf)
+            dt_u[fall] = sch.eta_u * p.upred[act][fall] / -ud[fall]
+            p.dt[act] = np.minimum(p.dt[act], dt_u)
 
     def gravity(self, active):
         """Self-gravity of the local particles on the active ones (physics.md 5.7): adds g to
