@@ -79,7 +79,8 @@ MEANINGS: dict[str, str] = {
     "time.diffusion_dt_pairs": "pairs whose kappa sets the diffusion time-step: all (gather and "
                                "scatter, as GASOLINE) or gather (r < 2 h_a only: a scatter-only "
                                "neighbour has h_b > h_a and couples ~(h_a/h_b)^3 as weakly; physics.md 9.2)",
-    "time.eta_u": "internal-energy time-step factor: dt <= eta_u u / |du/dt| where du/dt < 0, so a "
+    "time.eta_u": "internal-energy time-step factor: dt <= eta_u u / |du/dt| where u falls (the "
+                  "lower of the total and the ideal p dV rate), so a "
                   "step cannot take u (and P) below 0 (adiabatic gas; null: off, as the paper's "
                   "code; physics.md 9.2)",
     "time.dt_max": "largest time-step (null: no cap)",

@@ -66,7 +66,7 @@ class Solver:
         self.domains = single_domain(self.box) if self.comm.size == 1 else None
         self.imbalance_max = float(getattr(cfg.parallel, "imbalance", 1.1) or 1.1)
         # an EOS without u: the next EOS pass sets u = e(rho), the compressional energy the
-        # p dV rate then carries (physics.md 10); the driver asks for it at a run's start
+        # p dV rate then carries (physics.md 5.7); the driver asks for it at a run's start
         self.u_from_rho = False
         if sch.periodic_images and not self.periodic.all():
             raise InputError("gravity.boundary: periodic_images needs a box periodic on all three "
@@ -212,7 +212,7 @@ class Solver:
         n = p.n_local
         if sch.drops_heat:
             # P = P(rho): u is the compressional energy e(rho), moved by the ideal p dV rate
-            # alone; the dissipative heat leaves the gas and is booked as Q_lost (physics.md 10)
+            # alone; the dissipative heat leaves the gas and is booked as Q_lost (physics.md 5.7, 10)
             act = np.flatnonzero(active[:n])
             p.dQlost[act] = p.mass[act] * (p.udot[act] - p.udot_id[act])
             p.udot[act] = p.udot_id[act]
@@ -222,9 +222,11 @@ class Solver:
         np.minimum(p.dt[:n], dt_acc, out=p.dt[:n])
         if sch.eta_u > 0.0 and not sch.drops_heat:
             # u may fall by at most the fraction eta_u in a step (physics.md 9.2), so the
-            # predicted u, and P, stay positive where the gas expands or cools fast
+            # predicted u, and P, stay positive where the gas expands or cools fast. The
+            # ideal p dV rate alone moves u over the drift (integrate.py), the heat comes in
+            # the kicks: so the fall is the lower of the total and the ideal rate
             act = np.flatnonzero(active[:n])
-            ud = p.udot[act]
+            ud = np.minimum(p.udot[act], p.udot_id[act])
             fall = ud < 0.0
             dt_u = np.full(act.size, np.inf)
             dt_u[fall] = sch.eta_u * p.upred[act][fall] / -ud[fall]

@@ -29,9 +29,12 @@ def test_eta_u_bounds_the_fall_of_u_in_a_step():
     eta = 0.05
     free, n = _state(None)
     lim, _ = _state(eta)
-    cool = free.udot[:n] < 0.0
+    # the fall of u over a step: the ideal p dV rate moves it over the drift, the heat of AV
+    # comes in the kicks, so the lower of the two rates (physics.md 9.1-9.2)
+    fall = np.minimum(free.udot[:n], free.udot_id[:n])
+    cool = fall < 0.0
     bound = np.full(n, np.inf)
-    bound[cool] = eta * free.upred[:n][cool] / -free.udot[:n][cool]
+    bound[cool] = eta * free.upred[:n][cool] / -fall[cool]
     # without the limit some particle's step would take more than eta of its u ...
     assert np.any(free.dt[:n] > bound * (1 + 1e-9))
     # ... with it every step is the smaller of the other criteria and this bound, exactly
