@@ -17,10 +17,11 @@ fix cacb000 and 3f4eb38, where E_clean became what the psi damping removed; the 
 docs/validation/advection_loop/): E_mag loss 0.329 %; mean eps_divB over |B| > 0.1 A0: 0.0136
 at t = 0 (the discretised IC), 0.0020-0.0026 at t = 0.5-2; bookkeeping dE_tot = -1.7800e-10
 against -E_clean = -1.7730e-10 (0.4 %; two thirds of the gap is E_psi, 4.7e-13); nx = 32
-without outputs: -6.3227e-10 against -6.3065e-10 (0.26 %).
+without outputs: -6.3227e-10 against -6.3065e-10 (0.26 %); nx = 24 (the CI size since
+2026-12-25, 18 s against 45): -5.8409e-10 against -5.8089e-10 (0.55 %).
 
 CI size: nx = 48 (the scene default, 48 x 28 x 12 = 16128 particles), one run shared by the
-first three tests; the run without outputs uses nx = 32.
+first three tests; the run without outputs uses nx = 24.
 """
 import numpy as np
 import pytest
@@ -79,7 +80,7 @@ def test_loop_energy_bookkeeping(loop_run):
 @pytest.mark.slow
 def test_loop_energy_bookkeeping_without_outputs(tmp_path):
     """A smaller run without snapshots, at the scene's default Courant factor."""
-    check_bookkeeping(run_scene(SCENE, loop_overrides(nx=32, snapshot_dt=None), outdir=tmp_path).log)
+    check_bookkeeping(run_scene(SCENE, loop_overrides(nx=24, snapshot_dt=None), outdir=tmp_path).log)
 
 
 def check_bookkeeping(log):

@@ -1,5 +1,8 @@
 """Circularly polarised Alfven wave at 30 degrees (paper Sect. 3.1, Fig. 1), one period:
-the L1 error of the transverse field against the exact solution converges at second order.
+the L1 error of the transverse field against the exact solution converges at second order,
+and its speed error is the kernel's own smoothing dispersion (the test below, nx = 16 and 32;
+the L1 order from 32 to 64 is `scripts/validate/speed_accuracy.py alfven`, PASS/FAIL, and a wave
+along x converges at second order in tests/mhd/test_mhd_core.py).
 Measured 2026-12-16 with the drift-velocity KDK step (integrate.py), nx = 16, 32, 64 particles
 along x of the 3.46-long box:
   Wendland C4 / 200: L1 0.1129, 0.0448, 0.0122  (orders 1.33, 1.88; 1.61 over 16..64)
@@ -25,9 +28,10 @@ from gdsph_cli import config as C
 from gdsph_cli.analysis.alfven import alfven_fit, alfven_l1, kernel_speed_error
 from gdsph_cli.analysis.runs import run_scene
 
-RES = (16, 32, 64)
-# the default kernel in CI; quintic / 114 (3 min on 2 cores) is the same check in
-# `scripts/validate/speed_accuracy.py alfven` (orders, PASS/FAIL), which kept CI under 30 minutes
+RES = (16, 32)
+# the default kernel in CI. The L1 order 32 -> 64 (>= 1.8; the nx = 64 run took 3 of this module's
+# 3.4 min) and quintic / 114 are checked by `scripts/validate/speed_accuracy.py alfven` (orders,
+# PASS/FAIL), which kept CI under 30 minutes
 KERNELS = [("wendland_c4", 200)]
 
 
@@ -59,16 +63,6 @@ def alfven_errors(tmp_path_factory):
             print(kernel, ngb, "L1", errs, "wave-speed error", speed)
         return cache[(kernel, ngb)]
     return get
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("kernel,ngb", KERNELS)
-def test_alfven_wave_second_order(alfven_errors, kernel, ngb):
-    e, speed, _ = alfven_errors(kernel, ngb)
-    speed_orders = np.log2(speed[:-1] / speed[1:])
-    assert np.all(speed_orders >= 1.8)       # the dispersion error is second order throughout
-    orders = np.log2(e[:-1] / e[1:])
-    assert orders[-1] >= 1.8                 # the asymptotic order, 32 -> 64
 
 
 @pytest.mark.slow

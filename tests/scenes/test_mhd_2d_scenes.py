@@ -15,7 +15,8 @@ resolution and is checked against what holds independently of the code:
   (so not a time-step error), blast (2e-3) 1.8e-4, MHD KH 0.7-1.3e-4;
 * the rotor spins down (magnetic braking: torsional Alfven waves carry the gas's angular
   momentum into the field, Toth 2000), so the gas's L_z falls;
-* MHD KH: the mode grows faster with GDSPH than with TSPH (paper Sect. 3.7, as in hydro).
+* MHD KH: the mode grows faster with GDSPH than with TSPH (paper Sect. 3.7, as in hydro), checked
+  by scripts/validate/mhd_kh.py (see the end of this file).
 scripts/validate/{rotor,blast,mhd_kh}.py run the same at higher resolution with figures.
 """
 import numpy as np
@@ -75,13 +76,7 @@ def test_blast_keeps_its_energy_budget(tmp_path, beta_out):
         assert res < 1e-3 and res < 0.5 * res_no_w
 
 
-@pytest.mark.slow
-def test_mhd_kh_grows_faster_with_gdsph(tmp_path):
-    from gdsph_cli.analysis.kh import mode_curve
-    M = {}
-    for f in ("gdsph", "tsph"):
-        r = _run("mhd-kh", tmp_path / f, {"nx": 24, "nz_layers": 8}, 1.2, f, snapshot_dt=0.6)
-        assert _budget(r.log) < 1e-3          # measured 0.7-1.3e-4
-        M[f] = float(mode_curve([r.snapshot()], r.ic_meta()["y_interfaces"])[1][0])
-    print(f"mode amplitude at t = 1.2: GDSPH {M['gdsph']:.4f}, TSPH {M['tsph']:.4f}")
-    assert M["gdsph"] > M["tsph"]
+# MHD KH (nx = 24, 8 layers, both formulations to t = 1.2: 167 s of CI) left pytest to keep CI
+# under 30 minutes: `python scripts/validate/mhd_kh.py --nx 24 --t-end 1.2` checks the same bars,
+# PASS/FAIL (budget below 1e-3 of E_tot(0), measured 0.7-1.3e-4; GDSPH's mode ahead of TSPH's).
+# The hydro KH claim (tests/scenes/test_kh.py) stays in CI.

@@ -7,14 +7,16 @@ moves energy between E_mag and E_psi and only its damping removes it (E_clean; T
 2012), the tensile correction does the work W_tensile, so E_tot + E_psi + E_clean - W_tensile
 is constant up to the semi-discrete residual of the ideal terms (test below).
 
-CI size: nx = 32 (32 x 37 x 12 = 14208 particles); the divergence bar runs in
-`scripts/validate/orszag_tang.py` (see below).
+CI size: nx = 16 for the budget (51 s on 2 cores; nx = 32 took 313 s and the check is as sharp at
+16, measured below); the divergence bar runs in `scripts/validate/orszag_tang.py` (see below).
 
 Measured after the cleaning fix of 2026-12-16 (which had left psi undamped): nx = 32, t = 0.5:
 mean eps_divB max 10^-1.74 (the bar is not met; it was a strict xfail here); validate script, nx = 64 to
 t = 1: 0.0028 at t = 0.25, 0.0099 at 0.5, 0.012 at 1 (GDSPH; TSPH 0.0035, 0.012, 0.013).
 The budget at nx = 32, t = 0.25 (docs/validation/energy_budget/): the sum drifts by -7.6e-4
 E_tot(0) (GDSPH) and -2.0e-4 (TSPH) at any Courant factor, the integral of R_W (+ R_G) to 1-4 %.
+GDSPH at Courant 0.1 and t = 0.25 (2026-12-25): nx = 16, -8.66e-4 measured against -8.78e-4
+explained (largest gap over the run 1.3 % of the residual); nx = 24, -8.20e-4 / -8.33e-4 (1.4 %).
 """
 import numpy as np
 import pytest
@@ -22,7 +24,7 @@ import pytest
 from gdsph_cli.analysis.runs import run_scene
 
 SCENE = "orszag-tang"
-NX = 32
+NX = 16    # the budget's resolution (see the module docstring)
 
 
 # The divergence bar (mean eps_divB <= 10^-2.5 to t = 0.5) is not met at CI size (10^-1.74 at
@@ -31,7 +33,7 @@ NX = 32
 
 
 def _budget_run(tmp_path, formulation, courant, induction="antisymmetric"):
-    """OT nx = 32 to t = 0.25 with full-state snapshots every 0.025: log.csv and, at each
+    """OT nx = NX to t = 0.25 with full-state snapshots every 0.025: log.csv and, at each
     snapshot, the semi-discrete residual rate R = R_W (+ R_G) of the ideal terms, integrated."""
     from gdsph_cli.analysis.energy_budget import explained_residual
     r = run_scene(SCENE, {"ic.nx": NX, "sph.formulation": formulation, "mhd.induction": induction,
@@ -41,8 +43,8 @@ def _budget_run(tmp_path, formulation, courant, induction="antisymmetric"):
     return r.log, ts, measured, explained
 
 
-# GDSPH only in CI (the default formulation, with both residual terms R_W and R_G; 5 min on 2
-# cores): TSPH, with issue 13's bar |S - S(0)| <= 3e-4 E_tot(0), is the same check in
+# GDSPH only in CI (the default formulation, with both residual terms R_W and R_G; 51 s on 2
+# cores at nx = 16): TSPH, with issue 13's bar |S - S(0)| <= 3e-4 E_tot(0), is the same check in
 # `scripts/validate/energy_budget.py --explain` (PASS/FAIL), which kept CI under 30 minutes.
 @pytest.mark.slow
 @pytest.mark.parametrize("formulation", ["gdsph"])
