@@ -113,6 +113,18 @@ def column_kernel(R, h, kid: int, table: np.ndarray | None = None) -> np.ndarray
 
 # ---------------------------------------------------------------------------
 # the splat
+@njit(inline="always", cache=True)
+def _pixel_span(p, rmax, lo, dx, n):
+    """(first, last, any): the pixels i in [0, n) whose centres lo + (i + 1/2) dx lie within rmax
+    of p along one image axis; `any` false when the span misses the image (first > last may
+    still happen inside it: a particle smaller than a pixel)."""
+    f = (p - rmax - lo) / dx - 0.5
+    g = (p + rmax - lo) / dx - 0.5
+    if g < 0.0 or f > n - 1:
+        return 0, -1, False
+    return max(0, int(math.ceil(f))), min(n - 1, int(math.floor(g))), True
+
+
 @njit(parallel=True, cache=True)
 def _splat(nth, pos, h, q, kid, sigma, table, mode, a0, a1, an, x0, lo, dx, npix, box, kmin, kmax):
     """Per-thread images (nth, C, n1, n0) of sum_b q_b[c] K_b(pixel).
@@ -141,21 +153,14 @@ def _splat(nth, pos, h, q, kid, sigma, table, mode, a0, a1, an, x0, lo, dx, npix
                 rmax = math.sqrt(H2 - dz2)
                 for k0 in range(kmin[a0], kmax[a0] + 1):
                     px = pos[b, a0] + k0 * box[a0]
-                    # pixel centres lo + (i + 1/2) dx within rmax of px
-                    f0 = (px - rmax - lo[0]) / dx[0] - 0.5
-                    g0 = (px + rmax - lo[0]) / dx[0] - 0.5
-                    if g0 < 0.0 or f0 > n0 - 1:
+                    i_lo, i_hi, seen = _pixel_span(px, rmax, lo[0], dx[0], n0)
+                    if not seen:
                         continue
-                    i_lo = max(0, int(math.ceil(f0)))
-                    i_hi = min(n0 - 1, int(math.floor(g0)))
                     for k1 in range(kmin[a1], kmax[a1] + 1):
                         py = pos[b, a1] + k1 * box[a1]
-                        f1 = (py - rmax - lo[1]) / dx[1] - 0.5
-                        g1 = (py + rmax - lo[1]) / dx[1] - 0.5
-                        if g1 < 0.0 or f1 > n1 - 1:
+                        j_lo, j_hi, seen = _pixel_span(py, rmax, lo[1], dx[1], n1)
+                        if not seen:
                             continue
-                        j_lo = max(0, int(math.ceil(f1)))
-                        j_hi = min(n1 - 1, int(math.floor(g1)))
                         if i_lo > i_hi or j_lo > j_hi:
                             if mode == PROJECTION:         # under-resolved: keep its column
                                 i = int(math.floor((px - lo[0]) / dx[0]))

@@ -299,6 +299,21 @@ def _energies(r, v, e, dm, m_node, m_in, G):
 
 
 @njit(cache=True)
+def _record(k, kp, r, v, e, dm, m_node, m_in, G, is_profile, energies, r_out, v_out, e_out):
+    """Output k: its energies, and the state as profile kp where is_profile[k]; the next kp."""
+    ek, et, ep = _energies(r, v, e, dm, m_node, m_in, G)
+    energies[k, 0] = ek
+    energies[k, 1] = et
+    energies[k, 2] = ep
+    if is_profile[k]:
+        r_out[kp] = r
+        v_out[kp] = v
+        e_out[kp] = e
+        kp += 1
+    return kp
+
+
+@njit(cache=True)
 def _integrate(r, v, e, dm, m_node, m_in, gamma, G, c1, c2, cfl, cfl_g, out_times, is_profile,
                max_steps):
     """Advance to each of out_times (increasing); record energies at all of them and (r, v, e)
@@ -332,15 +347,8 @@ def _integrate(r, v, e, dm, m_node, m_in, gamma, G, c1, c2, cfl, cfl_g, out_time
     kp = 0
     steps = 0
     while k < n_out and out_times[k] <= 0.0:  # outputs at t = 0
-        ek, et, ep = _energies(r, v, e, dm, m_node, m_in, G)
-        energies[k, 0] = ek
-        energies[k, 1] = et
-        energies[k, 2] = ep
-        if is_profile[k]:
-            r_out[kp] = r
-            v_out[kp] = v
-            e_out[kp] = e
-            kp += 1
+        kp = _record(k, kp, r, v, e, dm, m_node, m_in, G, is_profile, energies, r_out, v_out,
+                     e_out)
         k += 1
     while k < n_out:
         dt_c, dt_g = _forces(r, v, e, dm, m_in, gamma, G, c1, c2, f0, pq0, g0)
@@ -393,15 +401,8 @@ def _integrate(r, v, e, dm, m_node, m_in, gamma, G, c1, c2, cfl, cfl_g, out_time
         if steps > max_steps:
             return energies, r_out, v_out, e_out, steps, 2
         if hit:
-            ek, et, ep = _energies(r, v, e, dm, m_node, m_in, G)
-            energies[k, 0] = ek
-            energies[k, 1] = et
-            energies[k, 2] = ep
-            if is_profile[k]:
-                r_out[kp] = r
-                v_out[kp] = v
-                e_out[kp] = e
-                kp += 1
+            kp = _record(k, kp, r, v, e, dm, m_node, m_in, G, is_profile, energies, r_out, v_out,
+                         e_out)
             k += 1
     return energies, r_out, v_out, e_out, steps, 0
 

@@ -55,13 +55,19 @@ def load_leaf(cand, c0, c1, pos, h, buf):
 
 
 @njit(inline="always", cache=True, error_model="numpy")
-def select_gather(xa, ya, za, R2, buf, nc, sel):
-    """Slots j with 0 < r_aj^2 < R2 (a's own support); distances left in buf[4]."""
+def distances2(xa, ya, za, buf, nc):
+    """r_aj^2 of every candidate into buf[4, :nc] (a branch-free loop the compiler vectorises)."""
     for j in range(nc):
         dx = xa - buf[0, j]
         dy = ya - buf[1, j]
         dz = za - buf[2, j]
         buf[4, j] = dx * dx + dy * dy + dz * dz
+
+
+@njit(inline="always", cache=True, error_model="numpy")
+def select_gather(xa, ya, za, R2, buf, nc, sel):
+    """Slots j with 0 < r_aj^2 < R2 (a's own support); distances left in buf[4]."""
+    distances2(xa, ya, za, buf, nc)
     m = 0
     for j in range(nc):
         r2 = buf[4, j]
@@ -73,11 +79,7 @@ def select_gather(xa, ya, za, R2, buf, nc, sel):
 @njit(inline="always", cache=True, error_model="numpy")
 def select_pairs(xa, ya, za, R2, buf, nc, sel):
     """Slots j with 0 < r_aj^2 < max(R2, (2h_j)^2): gather and scatter neighbours."""
-    for j in range(nc):
-        dx = xa - buf[0, j]
-        dy = ya - buf[1, j]
-        dz = za - buf[2, j]
-        buf[4, j] = dx * dx + dy * dy + dz * dz
+    distances2(xa, ya, za, buf, nc)
     m = 0
     for j in range(nc):
         r2 = buf[4, j]
