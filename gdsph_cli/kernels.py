@@ -60,9 +60,10 @@ def self_factor(kid: int, n_ngb: float, correct: bool = True) -> float:
     return 1.0 - _SELF_EPS[kid] * (n_ngb / 100.0) ** (-_SELF_POW[kid])
 
 
-# Written without branches on u: (x)_+ = max(x, 0) gives the cut-off at u = 1 and the
-# pieces of the splines, so the pair loops (where u is different for every pair) do not
-# pay for mispredicted branches; only the kernel id is branched on (the same for all pairs).
+# Written without jumps on u: (x)_+ = max(x, 0) gives the cut-off at u = 1 and the pieces of
+# the splines, and the cubic's two pieces of f'/u are both computed and one selected, so the
+# pair loops (where u is different for every pair) do not pay for mispredicted branches. The
+# kernel id is branched on (the same for all pairs), and the quintic's f'/u near u = 0 (rare).
 
 @njit(inline="always", cache=True, error_model="numpy")
 def f_u(kid, u):

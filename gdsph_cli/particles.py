@@ -51,7 +51,7 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("udot_id", 1, F8, "core", False, "its p dV part, from the drift velocity (sph/ideal.py)"),
     FieldSpec("divv_dr", 1, F8, "core", False, "div v^{n+1/2} at r^n: the drift of h (sph/ideal.py)"),
     FieldSpec("dt", 1, F8, "core", False, "particle time-step limit"),
-    FieldSpec("vsig", 1, F8, "core", False, "maximum signal speed over neighbours"),
+    FieldSpec("vsig", 1, F8, "core", False, "signal speed of the viscosity switch: max over a and its neighbours (physics.md 8.2.5); v_f,a with the switch off"),
     # --- f_a correction, GDSPH only (physics.md 3.3) ------------------------
     FieldSpec("fa", 1, F8, "fa", True, "Wadsley et al. 2017 divv corrector f_a"),
     # --- artificial viscosity switch (physics.md 8.2) ----------------------

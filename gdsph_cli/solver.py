@@ -163,9 +163,12 @@ class Solver:
             nbad = int(self.comm.allreduce_sum(len(bad)))
             ids = [int(p.ids[bad[0]])] if len(bad) else []
             ids = [i for lst in self.comm.allgather(ids) for i in lst]
+            why = (f"h would have to grow more than 12 times by {1 + self.skin}"
+                   if self.comm.allreduce_max(int((flag == 1).any())) else
+                   "sph.h_max_iterations Newton-bisection steps did not meet sph.h_tolerance, "
+                   "12 times over")
             raise SimulationError(f"h-rho iteration did not converge for {nbad} particles "
-                                  f"(e.g. ParticleID {ids[0]}): h would have to grow more than "
-                                  f"12 times by {1 + self.skin}")
+                                  f"(e.g. ParticleID {ids[0]}): {why}")
         self.halo.refresh(p, sch.pass_("density").refresh_after)
 
     def eos_update(self, active_idx):

@@ -27,7 +27,9 @@ from .viscosity import cd_alpha, limiter_xi, shock_indicator
 @njit(parallel=True, cache=True, error_model="numpy")
 def density_pass(core, step, hrho, nb):
     """Solve h and rho for the active local particles. Sets flag[a] = 1 where 2h would leave
-    the leaf's candidate radius (the caller rebuilds the lists and repeats)."""
+    the leaf's candidate radius (the caller rebuilds the lists and repeats), 2 where
+    h_max_iterations passed without meeting h_tolerance (the caller goes on from the last h
+    and stops the run if 12 sweeps do not converge: rho is never used unconverged)."""
     kid = core.kid
     sigma = core.sigma
     pos = core.pos
@@ -75,6 +77,7 @@ def density_pass(core, step, hrho, nb):
             hlo, hhi = 0.0, np.inf
             rho_a = 0.0
             cnt = 0.0
+            ended = False           # by a break: converged, or flagged for a rebuild
             for it in range(maxit):
                 H2 = 4.0 * hh * hh
                 s = 0.0
@@ -114,13 +117,17 @@ def density_pass(core, step, hrho, nb):
                 if hn > 2.0 * hh:
                     hn = 2.0 * hh
                 if abs(hn - hh) < tol * hh:
+                    ended = True
                     break
                 if hn > hcap:
                     # the candidate list does not reach this far: ask for a rebuild
                     flag[a] = 1
                     hh = hn
+                    ended = True
                     break
                 hh = hn
+            if not ended:
+                flag[a] = 2             # h-rho not solved to h_tolerance (physics.md 3.2)
             h[a] = hh
             rho[a] = rho_a
             nngb[a] = cnt

@@ -181,7 +181,9 @@ def force_pass(core, fac, step, nb, visc, diff, mhd, clean):
             ax = ay = az = 0.0
             du = 0.0
             du_id = 0.0                 # the p dV part of du/dt, with the drift velocity
-            vsmax = 2.0 * vfa       # largest Courant signal speed over the pairs (physics.md 9.2)
+            # largest Courant signal speed over the pairs (physics.md 9.2), from a's own pair
+            # (b = a, receding): dt_a <= 1.25 eta_C h_a / (2 v_f,a) whatever the neighbours
+            vsmax = 2.0 * vfa
             kmax = 0.0
             # Every MHD variable is defined on every path, MHD on or off: a variable assigned
             # only under `if do_mhd:` and read after the pair loop was miscompiled by Numba

@@ -13,8 +13,10 @@ positions, with the neighbour lists, densities and pressures of the last force p
 
 h is position-like too, between solves: where rho changes by less than the h tolerance in
 a step, the h-rho iteration keeps the drifted guess h^n exp(dt div v / 3). So the guess uses
-div v^{n+1/2} at r^n from this pass, divv_dr = -sum m_b/rho_b v_ab . grad Wbar; with the
-gradient pass's div v at the predicted velocity, the free h pumped lattice noise as u did.
+div v^{n+1/2} at r^n from this pass, divv_dr = -sum m_b/rho_b v_ab . grad Wbar (this one
+operator in both formulations: it gives only the guess, which the h-rho solve keeps only
+within h_tolerance); with the gradient pass's div v at the predicted velocity, the free h
+pumped lattice noise as u did.
 
 Same pair terms as sph/forces.py: du_a = sum m_b P_a f_a v_ab . grad Wbar (physics.md 4),
 dB_a = induction_pair (physics.md 5.5).

@@ -51,9 +51,9 @@ def test_eta_matches_physics_md():
     assert K.eta_for_neighbours(114) == pytest.approx(1.504, abs=5e-4)
 
 
-def _lattice_solver(name, ngb, n=14, formulation="gdsph"):
+def _lattice_solver(name, ngb, n=14, formulation="gdsph", **sph):
     cfg = config_from_dict({"ic": {"file": "unused.h5"}, "sph": {"kernel": name, "neighbours": ngb,
-                            "formulation": formulation, "h_tolerance": 1e-6}},
+                            "formulation": formulation, "h_tolerance": 1e-6, **sph}},
                            "<test>", check_files=False)
     g = (np.arange(n) + 0.5) / n
     X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
@@ -83,3 +83,16 @@ def test_uniform_lattice_density_exact(name):
     assert np.abs(p.local("h") / h_expect - 1).max() < 1e-5
     # by symmetry the pressure gradient vanishes on a lattice
     assert np.abs(p.local("acc")).max() < 1e-10
+
+
+def test_unconverged_h_is_continued_not_kept():
+    """One Newton-bisection step per sweep (sph.h_max_iterations = 1) from h 30 % off: no
+    particle meets h_tolerance in the first sweep, and the solver goes on with those until they
+    do, so h = eta (m/rho)^(1/3) still holds to 1e-5 (physics.md 2.4, 3.2) instead of one
+    step's guess being kept with a rho summed at another h."""
+    s, p = _lattice_solver("cubic", NGB["cubic"], h_max_iterations=1)
+    s.compute_rates(0.0)
+    rho = p.local("rho")
+    eta = K.eta_for_neighbours(NGB["cubic"])
+    assert np.abs(p.local("h") / (eta * (p.local("mass") / rho) ** (1 / 3)) - 1).max() < 1e-5
+    assert np.abs(rho - 1.0).max() < 1e-3
