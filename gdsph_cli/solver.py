@@ -146,6 +146,7 @@ class Solver:
         hrho = bd.hrho(sch, flag)
         act = active
         for attempt in range(12):
+            flag[:] = 0
             # arrays are re-allocated by a rebuild: bundles are made afresh for each sweep
             density_pass(bd.core(sch, p), bd.step(sch, p, act), hrho, self._nb(act))
             grown = p.local("h") > (1.0 + self.skin) * self.h_build
@@ -157,14 +158,14 @@ class Solver:
             self._build_ghosts_and_tree()
             act = redo | grown
             act &= active
-            flag[:] = 0
         else:
-            bad = np.flatnonzero(flag)
+            # the last sweep's flags: 1 = h outgrew its lists, 2 = not converged (density_pass)
+            bad = np.flatnonzero(redo | grown)
             nbad = int(self.comm.allreduce_sum(len(bad)))
             ids = [int(p.ids[bad[0]])] if len(bad) else []
-            ids = [i for lst in self.comm.allgather(ids) for i in lst]
-            why = (f"h would have to grow more than 12 times by {1 + self.skin}"
-                   if self.comm.allreduce_max(int((flag == 1).any())) else
+            ids = [i for lst in self.comm.allgather(ids) for i in lst] or ["?"]
+            outgrew = self.comm.allreduce_max(int((flag == 1).any() or grown.any()))
+            why = (f"h would have to grow more than 12 times by {1 + self.skin}" if outgrew else
                    "sph.h_max_iterations Newton-bisection steps did not meet sph.h_tolerance, "
                    "12 times over")
             raise SimulationError(f"h-rho iteration did not converge for {nbad} particles "

@@ -96,3 +96,14 @@ def test_unconverged_h_is_continued_not_kept():
     eta = K.eta_for_neighbours(NGB["cubic"])
     assert np.abs(p.local("h") / (eta * (p.local("mass") / rho) ** (1 / 3)) - 1).max() < 1e-5
     assert np.abs(rho - 1.0).max() < 1e-3
+
+
+def test_unsolvable_h_stops_with_a_message():
+    """h 10^4 times too small with one step per sweep cannot converge in the solver's 12 sweeps
+    (h grows at most 2x a step): the run stops with the SimulationError that names a particle,
+    not an IndexError (the last sweep's flags used to be cleared before they were read)."""
+    from gdsph_cli.errors import SimulationError
+    s, p = _lattice_solver("cubic", NGB["cubic"], h_max_iterations=1)
+    p.h[:] = 1e-4 * K.eta_for_neighbours(NGB["cubic"]) / 14
+    with pytest.raises(SimulationError, match=r"did not converge for \d+ particles \(e\.g\. ParticleID \d+\)"):
+        s.compute_rates(0.0)
