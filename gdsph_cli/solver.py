@@ -153,9 +153,11 @@ class Solver:
             redo = (flag > 0) | (grown & active)
             if not self.comm.allreduce_max(int(redo.any() or grown.any())):
                 break
-            # some h left its candidate radius: rebuild ghosts + tree, redo those particles
-            self.stats.rebuilds += 1
-            self._build_ghosts_and_tree()
+            # some h left its candidate radius: rebuild ghosts + tree, redo those particles;
+            # particles that only ran out of iterations (flag 2) go on with the same lists
+            if self.comm.allreduce_max(int((flag == 1).any() or grown.any())):
+                self.stats.rebuilds += 1
+                self._build_ghosts_and_tree()
             act = redo | grown
             act &= active
         else:
